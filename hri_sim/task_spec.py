@@ -587,3 +587,139 @@ def spec_text(params: WorkCellParams | None = None) -> str:
 
     p = params or WorkCellParams.paper()
     return _header(p) + format_structured(generate(p))
+
+
+# ====================================================================== analysis
+
+
+@dataclass(frozen=True)
+class EdgeExplanation:
+    """Why one initial backlog just outside the realizable set is unrealizable.
+
+    Attributes:
+        backlog: The initial backlog (units).
+        side: ``"below"`` or ``"above"`` the realizable range.
+        summary: One line: the guarantee the environment breaks, when, and at which BL.
+        play: The counterstrategy's losing play, one valuation per step (inputs and the robot's
+            output), ending at the violation.
+        table: The counterstrategy's own printable table of that play.
+    """
+
+    backlog: int
+    side: str
+    summary: str
+    play: tuple[Mapping[str, int | bool], ...]
+    table: str
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Which initial backlogs make the game realizable, from one winning region.
+
+    Attributes:
+        params: The parameters analysed (``initial_backlog`` is ignored: BL is left free).
+        realizable: Sorted initial backlogs (units) from which the robot wins (Slugs' default
+            semantics: every input satisfying ENV_INIT with that BL has an output satisfying
+            SYS_INIT inside the winning region).
+        winning_states: Legal states (inputs and output) in the winning region.
+        legal_states: Legal states of the game (all variables within their ranges).
+        bdd_nodes: Nodes of the winning-region BDD.
+        bdd_bits: Unprimed BDD bits of the game.
+        seconds: Compile + solve time (s) of the one fixpoint computation.
+        iterations: The solver's iteration count, as it reports it.
+        below: Why the first value below the range fails (None if there is none or not asked).
+        above: Why the first value above the range fails.
+    """
+
+    params: WorkCellParams
+    realizable: tuple[int, ...]
+    winning_states: int
+    legal_states: int
+    bdd_nodes: int
+    bdd_bits: int
+    seconds: float
+    iterations: object = None
+    below: EdgeExplanation | None = None
+    above: EdgeExplanation | None = None
+
+    @property
+    def percent(self) -> tuple[float, float] | None:
+        """``(low, high)`` percent of the realizable set, or None when it is empty."""
+        if not self.realizable:
+            return None
+        p = self.params
+        return (p.units_to_percent(self.realizable[0]), p.units_to_percent(self.realizable[-1]))
+
+    @property
+    def intervals(self) -> tuple[tuple[int, int], ...]:
+        """The realizable set as maximal runs ``(lo, hi)`` of consecutive units."""
+        runs: list[tuple[int, int]] = []
+        for k in self.realizable:
+            if runs and runs[-1][1] == k - 1:
+                runs[-1] = (runs[-1][0], k)
+            else:
+                runs.append((k, k))
+        return tuple(runs)
+
+    def range_text(self) -> str:
+        """E.g. ``"9..26 units = 30.0 % .. 86.7 %"`` (``"none"`` when empty)."""
+        if not self.realizable:
+            return "none"
+        p = self.params
+        parts = []
+        for lo, hi in self.intervals:
+            units = f"{lo}" if lo == hi else f"{lo}..{hi}"
+            pct = p.format_percent(lo) if lo == hi else (
+                f"{p.format_percent(lo)} .. {p.format_percent(hi)}"
+            )
+            parts.append(f"{units} units = {pct}")
+        return ", ".join(parts)
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready summary (the ``hri-sim analyze --json`` object)."""
+        pct = self.percent
+        out: dict[str, Any] = {
+            "params": self.params.replace(initial_backlog=None).to_mapping(),
+            "realizable_initial_backlog": list(self.realizable),
+            "intervals": [list(r) for r in self.intervals],
+            "percent": None if pct is None else [round(pct[0], 3), round(pct[1], 3)],
+            "winning_states": self.winning_states,
+            "legal_states": self.legal_states,
+            "bdd_nodes": self.bdd_nodes,
+            "bdd_bits": self.bdd_bits,
+            "seconds": round(self.seconds, 4),
+        }
+        for name, edge in (("below", self.below), ("above", self.above)):
+            if edge is not None:
+                out[f"unrealizable_{name}"] = {
+                    "backlog": edge.backlog,
+                    "summary": edge.summary,
+                    "play": [dict(s) for s in edge.play],
+                }
+        return out
+
+
+def realizable_initial_backlogs(game: Any, winning: Any, levels: int) -> tuple[int, ...]:
+    """Projects a winning region onto the initial backlog (BDD operations only).
+
+    For Slugs' default semantics, value k is realizable iff
+    ∀x. (θe(x) ∧ BL = k) → ∃y. θs(x, y) ∧ Win(x, y). The formula is computed once with BL kept
+    free, ∀(inputs except BL). θe → ∃y. (θs ∧ Win), leaving a BDD over BL's bits, which is then
+    read off for k = 0..levels.
+
+    Args:
+        game: A compiled game whose ENV_INIT leaves BL free (``synthesis.game.Game``).
+        winning: The winning region (unprimed BDD).
+        levels: BL's largest value.
+    """
+    bdd = game.bdd
+    bl_bits = set(game.bits["BL"])
+    good = bdd.exist(list(game.output_bits), game.sys_init & winning)
+    per_input = ~game.env_init | good
+    others = [b for b in game.input_bits if b not in bl_bits]
+    on_bl = bdd.forall(others, per_input)
+    out = []
+    for k in range(levels + 1):
+        if on_bl & game.state_bdd({"BL": k}) != bdd.false:
+            out.append(k)
+    return tuple(out)

@@ -1,0 +1,185 @@
+"""Tests of the work-delivery game generator, its analysis and the motion-aware strategy."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+
+from hri_sim.task_spec import (
+    ParamsError,
+    WorkCellParams,
+    format_expr,
+    generate,
+    parse_backlog_range,
+)
+from synthesis.spec import SECTIONS, SLUGS_HEADER, Spec, evaluate
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
+
+
+def _reference_path() -> Path:
+    if not REFERENCE.exists():
+        pytest.skip(f"reference file not available at {REFERENCE}")
+    return REFERENCE
+
+
+def _reference_lines() -> dict[str, list[str]]:
+    """Formula lines of the reference file per section header (comments dropped)."""
+    out: dict[str, list[str]] = {}
+    section = None
+    for raw in _reference_path().read_text(encoding="utf-8").splitlines():
+        line = raw.strip()
+        if line.startswith("["):
+            section = line[1:-1]
+            out[section] = []
+        elif line and not line.startswith("#") and section is not None:
+            out[section].append(line)
+    return out
+
+
+PAPER_9_26 = WorkCellParams.paper().replace(initial_backlog=(9, 26))
+
+
+# ---------------------------------------------------------------------- parameters
+
+
+def test_paper_defaults() -> None:
+    p = WorkCellParams.paper()
+    assert (p.positions, p.levels, p.delta) == (3, 30, 15)
+    assert (p.move_decrease, p.dropoff_decrease) == (2, 5)
+    assert (p.bl_min_exclusive, p.bl_max, p.dropoff_tries) == (0, 26, 2)
+    assert p.obstacles_at_start and not p.hf_init and p.initial_backlog is None
+
+
+@pytest.mark.parametrize(
+    ("changes", "needle"),
+    [
+        ({"positions": 0}, "positions"),
+        ({"levels": 0}, "levels"),
+        ({"delta": 31}, "delta"),
+        ({"delta": 0}, "delta"),
+        ({"bl_max": 31}, "bl_max"),
+        ({"bl_min_exclusive": -1}, "bl_min_exclusive"),
+        ({"bl_min_exclusive": 26}, "bl_min_exclusive < bl_max"),
+        ({"move_decrease": -1}, "negative"),
+        ({"dropoff_decrease": -2}, "negative"),
+        ({"dropoff_tries": 0}, "dropoff_tries"),
+        ({"initial_backlog": (5, 40)}, "initial_backlog"),
+        ({"initial_backlog": (20, 10)}, "initial_backlog"),
+        ({"positions": "3"}, "positions: expected an integer"),
+        ({"positions": True}, "positions: expected an integer"),
+        ({"obstacles_at_start": 1}, "obstacles_at_start"),
+    ],
+)
+def test_invalid_parameters_name_the_field(changes: dict, needle: str) -> None:
+    with pytest.raises(ParamsError, match=needle):
+        WorkCellParams(**changes)
+
+
+def test_from_mapping_unknown_key_and_where() -> None:
+    with pytest.raises(ParamsError, match=r"x\.toml \[game\]: unknown key 'positons'"):
+        WorkCellParams.from_mapping({"positons": 4}, "x.toml [game]")
+    with pytest.raises(ParamsError, match=r"x\.toml \[game\]: delta"):
+        WorkCellParams.from_mapping({"delta": 99}, "x.toml [game]")
+    p = WorkCellParams.from_mapping({"positions": 4, "initial_backlog": "9..26"})
+    assert p.positions == 4 and p.initial_backlog == (9, 26)
+    assert WorkCellParams.from_mapping(p.to_mapping()) == p
+    assert WorkCellParams.from_mapping({"initial_backlog": 12}).initial_backlog == (12, 12)
+
+
+def test_backlog_range_forms() -> None:
+    assert parse_backlog_range("9..26") == (9, 26)
+    assert parse_backlog_range(" 7 ") == (7, 7)
+    assert parse_backlog_range([3, 4]) == (3, 4)
+    assert parse_backlog_range(None) is None
+    with pytest.raises(ParamsError, match="lo..hi"):
+        parse_backlog_range("nine")
+
+
+def test_percent_conversion() -> None:
+    p = WorkCellParams.paper()
+    assert p.units_to_percent(9) == pytest.approx(30.0)
+    assert p.units_to_percent(26) == pytest.approx(86.6667, abs=1e-3)
+    assert p.format_percent(26) == "86.7 %"
+    assert p.percent_to_units(86.7) == 26
+    assert p.percent_to_units(30) == 9
+    assert p.percent_to_units(50) == 15
+    assert WorkCellParams(levels=45, delta=20, bl_max=40).percent_to_units(50) == 23
+    with pytest.raises(ParamsError, match="0..100"):
+        p.percent_to_units(101)
+
+
+# ---------------------------------------------------------------------- generator
+
+
+def test_generator_matches_reference_text_clause_by_clause() -> None:
+    """For N = 3 the generated formulas are the reference file's lines, in order."""
+    ref = _reference_lines()
+    spec = generate(PAPER_9_26)
+    assert [v.declaration() for v in spec.env_vars] == ref["INPUT"]
+    assert [v.declaration() for v in spec.sys_vars] == ref["OUTPUT"]
+    for section in SECTIONS:
+        assert [c.text for c in spec.section(section)] == ref.get(SLUGS_HEADER[section], [])
+
+
+def test_every_clause_has_a_label_with_its_source() -> None:
+    spec = generate(WorkCellParams.paper())
+    labels = [c.label for s in SECTIONS for c in spec.section(s)]
+    assert all(labels)
+    tags = {lab.split(" ")[0] for lab in labels}
+    for paper_label in ("Φd1", "Φd2", "Φd3", "Φd4", "Φd5", "Φd6", "Φd7", "Φd8", "v3", "v4", "Φ1"):
+        assert paper_label in tags
+    assert any("[encoding]" in lab for lab in labels)
+    assert any("[added]" in lab for lab in labels)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5, 8])
+def test_generator_shapes_for_other_cells(n: int) -> None:
+    p = WorkCellParams(positions=n, levels=60, delta=30, move_decrease=4, dropoff_decrease=10,
+                       bl_max=52, dropoff_tries=3)
+    spec = generate(p)
+    names = spec.input_names
+    assert names == ("RS", "BL", *[f"O{j}" for j in range(1, n)], "S", "c", "HF", "tries")
+    assert spec.output_names == ("Go",)
+    assert spec.var("RS").hi == n and spec.var("Go").hi == n
+    assert spec.var("BL").hi == 60 and spec.var("tries").hi == 3
+    motion = [c for c in spec.sys_safety if c.label.startswith("motion")]
+    assert len(motion) == n + 1
+    assert sum(c.label.startswith("Φd1") for c in spec.env_safety) == n - 1
+
+
+def _state(rng: random.Random, spec: Spec) -> dict[str, int | bool]:
+    return {v.name: (rng.random() < 0.5) if v.is_bool else rng.randint(v.lo, v.hi)
+            for v in spec.variables}
+
+
+def test_generalized_semantics_by_evaluation() -> None:
+    """Spot checks of the generalized clauses on explicit states (N = 5, 3 tries)."""
+    p = WorkCellParams(positions=5, dropoff_tries=3, delta=20)
+    spec = generate(p)
+    by_label = {c.label: c.expr for c in spec.env_safety}
+    v3 = next(e for lab, e in by_label.items() if lab.startswith("v3"))
+    cur = {"RS": 4, "BL": 12}
+    assert evaluate(v3, cur, {"RS": 5, "BL": 30})  # 12 + 20 saturates at 30
+    assert not evaluate(v3, cur, {"RS": 5, "BL": 29})
+    assert evaluate(v3, {"RS": 4, "BL": 5}, {"RS": 5, "BL": 25})
+    d4_s = [e for lab, e in by_label.items() if lab.startswith("Φd4 [paper] (S part)")]
+    assert len(d4_s) == 1  # only the last failed try forces success
+    fail2 = {"RS": 0, "HF": True, "S": False, "tries": 2}
+    assert not evaluate(d4_s[0], fail2, {"S": False})
+    assert evaluate(d4_s[0], {**fail2, "tries": 1}, {"S": False})
+    one_try = generate(WorkCellParams(dropoff_tries=1))
+    s_part = [c for c in one_try.env_safety if c.label.startswith("Φd3 [paper] (S part)")]
+    assert len(s_part) == 1
+    assert not evaluate(s_part[0].expr, {"RS": 1, "HF": True}, {"RS": 0, "S": False})
+    no_obst = generate(WorkCellParams(obstacles_at_start=False))
+    assert {"Φd1", "Φd2"} <= {c.label.split(" ")[0] for c in no_obst.env_safety}
+    assert sum("obstacles at start" in c.label for c in no_obst.env_init) == 2
+
+
+def test_clause_text_is_the_formatted_expr() -> None:
+    spec = generate(PAPER_9_26)
+    assert all(c.text == format_expr(c.expr) for s in SECTIONS for c in spec.section(s))

@@ -1,0 +1,139 @@
+"""BDD backend selection (``dd.cudd`` preferred, ``dd.autoref`` fallback) and fast primitives.
+
+The solver needs only a handful of operations beyond Boolean connectives: relational products
+(``and_exists``, ``or_forall``), variable swapping (priming), model counting and node counts.
+:class:`Kit` binds them to the backend in use, so the fixpoint code never branches on it.
+With CUDD, ``and_exists``/``or_forall`` are single calls to ``Cudd_bddAndAbstract`` and
+priming is ``Cudd_bddSwapVariables``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+__all__ = ["BDDManager", "Kit", "backend_of", "make_manager", "kit_for"]
+
+BACKENDS: tuple[str, ...] = ("cudd", "autoref")
+"""Backend names in order of preference (modules ``dd.cudd`` and ``dd.autoref``)."""
+
+
+class BDDManager(Protocol):
+    """The part of dd's ``BDD`` interface this package uses (``dd._abc.BDD``)."""
+
+    vars: Any
+    true: Any
+    false: Any
+
+    def declare(self, *names: str) -> None: ...
+
+    def var(self, name: str) -> Any: ...
+
+    def exist(self, qvars: Iterable[str], u: Any) -> Any: ...
+
+    def forall(self, qvars: Iterable[str], u: Any) -> Any: ...
+
+    def let(self, definitions: Mapping[str, Any], u: Any) -> Any: ...
+
+    def count(self, u: Any, nvars: int | None = None) -> float: ...
+
+    def support(self, u: Any) -> set[str]: ...
+
+    def pick_iter(self, u: Any, care_vars: Iterable[str] | None = None) -> Any: ...
+
+    def cube(self, dvars: Mapping[str, bool]) -> Any: ...
+
+    def configure(self, **kw: Any) -> dict[str, Any]: ...
+
+
+def make_manager(backend: str | None = None, *, reorder: bool = True) -> BDDManager:
+    """Creates a BDD manager.
+
+    Args:
+        backend: ``"cudd"`` or ``"autoref"``; None picks the first importable one.
+        reorder: Enable dynamic variable reordering (sifting) where supported.
+
+    Returns:
+        A fresh manager with no variables.
+
+    Raises:
+        ImportError: The requested backend is not installed.
+        ValueError: Unknown backend name.
+    """
+    names = BACKENDS if backend is None else (backend,)
+    for name in names:
+        if name not in BACKENDS:
+            raise ValueError(f"unknown BDD backend {name!r} (choose from {', '.join(BACKENDS)})")
+        try:
+            module = importlib.import_module(f"dd.{name}")
+        except ImportError:
+            if backend is not None:
+                raise
+            continue
+        manager = module.BDD()
+        manager.configure(reordering=reorder)
+        return manager
+    raise ImportError("no BDD backend: install dd (with dd.cudd) or make dd.autoref importable")
+
+
+def backend_of(manager: BDDManager) -> str:
+    """The backend name (``"cudd"`` or ``"autoref"``) of a manager."""
+    module = type(manager).__module__
+    return "cudd" if module == "dd.cudd" else "autoref"
+
+
+@dataclass(frozen=True)
+class Kit:
+    """Backend-bound primitives.
+
+    Attributes:
+        manager: The BDD manager.
+        backend: ``"cudd"`` or ``"autoref"``.
+        and_exists: ``(u, v, qvars) -> exists qvars. u & v``.
+        or_forall: ``(u, v, qvars) -> forall qvars. u | v``.
+        swap: ``(u, pairs) -> u`` with each pair's variables exchanged (pairs: a -> b).
+    """
+
+    manager: BDDManager
+    backend: str
+    and_exists: Callable[[Any, Any, Sequence[str]], Any]
+    or_forall: Callable[[Any, Any, Sequence[str]], Any]
+    swap: Callable[[Any, Mapping[str, str]], Any]
+
+    def dag_size(self, u: Any) -> int:
+        """Number of BDD nodes reachable from `u`."""
+        return int(u.dag_size)
+
+    def node_count(self) -> int:
+        """Number of live nodes in the manager (0 if the backend does not tell)."""
+        try:
+            return int(len(self.manager))  # type: ignore[arg-type]
+        except TypeError:
+            return 0
+
+
+def kit_for(manager: BDDManager) -> Kit:
+    """Returns the primitives for `manager`'s backend."""
+    backend = backend_of(manager)
+    if backend == "cudd":
+        cudd = importlib.import_module("dd.cudd")
+
+        def swap_cudd(u: Any, pairs: Mapping[str, str]) -> Any:
+            return manager._swap(u, dict(pairs))  # type: ignore[attr-defined]
+
+        return Kit(manager, backend, cudd.and_exists, cudd.or_forall, swap_cudd)
+
+    def and_exists(u: Any, v: Any, qvars: Sequence[str]) -> Any:
+        return manager.exist(qvars, u & v)
+
+    def or_forall(u: Any, v: Any, qvars: Sequence[str]) -> Any:
+        return manager.forall(qvars, u | v)
+
+    def swap(u: Any, pairs: Mapping[str, str]) -> Any:
+        both = dict(pairs)
+        both.update({b: a for a, b in pairs.items()})
+        return manager.let(both, u)
+
+    return Kit(manager, backend, and_exists, or_forall, swap)

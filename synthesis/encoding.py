@@ -1,0 +1,377 @@
+"""Bit-level encoding of a Spec's variables and expressions into BDDs, as Slugs does it.
+
+Integers ``v:lo...hi`` are stored as the unsigned number ``v - lo`` in
+``n = ceil(log2(hi - lo + 1))`` bits, little-endian, named as Slugs' structured-format compiler
+names them (``v@0.lo.hi``, ``v@1``, ``v@2``, ...; a Boolean keeps its own name); the primed copy
+of bit ``b`` is ``b'``. The BDD order interleaves every bit with its primed copy (inputs first,
+then outputs, in declaration order) and each pair is kept together under dynamic reordering.
+
+Integer terms compile to a :class:`Term`: a little-endian vector of bit BDDs plus an integer
+offset, whose value is ``unsigned(bits) + offset``. Addition is a ripple-carry adder that keeps
+the final carry (no wrap-around), constants fold into the offset, and a comparison moves the
+offset difference to one side as a constant, so every comparison is on true integer values
+(for ``x:0...20``: ``x = 21`` is FALSE and ``x < 21`` is TRUE).
+
+When a range size is not a power of two, Slugs adds ``v - lo <= hi - lo`` to the owner's INIT
+and the primed copy to the owner's TRANS; :meth:`Encoding.range_constraint` builds exactly that.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from synthesis.bdd import BDDManager, Kit, kit_for, make_manager
+from synthesis.spec import (
+    Add,
+    BinOp,
+    BoolConst,
+    Compare,
+    Expr,
+    IntConst,
+    Not,
+    Spec,
+    SpecError,
+    Valuation,
+    Var,
+    Variable,
+)
+
+__all__ = ["Encoding", "Term", "bit_count", "bit_names"]
+
+BDD = Any
+"""A node of the backend (``dd.cudd.Function`` or ``dd.autoref.Function``)."""
+
+
+def bit_count(var: Variable) -> int:
+    """Number of bits Slugs uses for `var` (1 for a Boolean; 0 for a one-value range)."""
+    if var.is_bool:
+        return 1
+    n = 0
+    while 2**n <= var.hi - var.lo:
+        n += 1
+    return n
+
+
+def bit_names(var: Variable) -> tuple[str, ...]:
+    """Slugs' names of the unprimed bits of `var`, least significant first."""
+    if var.is_bool:
+        return (var.name,)
+    n = bit_count(var)
+    return tuple(f"{var.name}@{i}.{var.lo}.{var.hi}" if i == 0 else f"{var.name}@{i}"
+                 for i in range(n))
+
+
+def prime_name(bit: str) -> str:
+    """The name of the primed copy of a bit."""
+    return bit + "'"
+
+
+@dataclass(frozen=True)
+class Term:
+    """An integer term: value = unsigned(bits) + offset (bits little-endian BDDs)."""
+
+    bits: tuple[BDD, ...]
+    offset: int
+
+
+class Encoding:
+    """Variables of a Spec declared as BDD bits, with expression compilation.
+
+    Attributes:
+        spec: The specification (never modified).
+        bdd: The BDD manager holding the bits.
+        kit: Backend-bound primitives (relational products, swapping).
+        bits: Variable name -> its unprimed bit names (little-endian).
+        input_bits, output_bits: Unprimed bit names of inputs / outputs, in order.
+        input_bits_primed, output_bits_primed: Their primed copies.
+    """
+
+    def __init__(self, spec: Spec, *, reorder: bool = True, bdd: BDDManager | None = None):
+        """Declares the bits of `spec` in `bdd` (a new manager when None)."""
+        self.spec = spec
+        self.bdd = make_manager(reorder=reorder) if bdd is None else bdd
+        self.kit: Kit = kit_for(self.bdd)
+        self.bits: dict[str, tuple[str, ...]] = {v.name: bit_names(v) for v in spec.variables}
+        self.input_bits = tuple(b for v in spec.env_vars for b in self.bits[v.name])
+        self.output_bits = tuple(b for v in spec.sys_vars for b in self.bits[v.name])
+        self.input_bits_primed = tuple(prime_name(b) for b in self.input_bits)
+        self.output_bits_primed = tuple(prime_name(b) for b in self.output_bits)
+        self.prime_pairs = {b: prime_name(b) for b in (*self.input_bits, *self.output_bits)}
+        self._declare()
+        self._memo: dict[int, tuple[Expr, BDD | Term]] = {}
+
+    # ------------------------------------------------------------------ declaration
+
+    def _declare(self) -> None:
+        existing = set(self.bdd.vars)
+        order = [n for b in (*self.input_bits, *self.output_bits) for n in (b, prime_name(b))]
+        clash = [n for n in order if n in existing]
+        if clash:
+            raise SpecError(f"BDD manager already has variable {clash[0]!r}")
+        for name in order:
+            self.bdd.declare(name)
+        if self.kit.backend == "cudd":
+            for b in (*self.input_bits, *self.output_bits):
+                self.bdd.group({b: 2})  # type: ignore[attr-defined]
+
+    @property
+    def unprimed_bits(self) -> tuple[str, ...]:
+        """All unprimed bits: inputs then outputs."""
+        return (*self.input_bits, *self.output_bits)
+
+    @property
+    def primed_bits(self) -> tuple[str, ...]:
+        """All primed bits: inputs then outputs."""
+        return (*self.input_bits_primed, *self.output_bits_primed)
+
+    # ------------------------------------------------------------------ priming
+
+    def prime(self, u: BDD) -> BDD:
+        """Renames unprimed bits to primed ones (`u` must not contain primed bits)."""
+        return self.kit.swap(u, self.prime_pairs)
+
+    def unprime(self, u: BDD) -> BDD:
+        """Renames primed bits to unprimed ones (`u` must not contain unprimed bits)."""
+        return self.kit.swap(u, self.prime_pairs)
+
+    # ------------------------------------------------------------------ states
+
+    def encode_state(self, valuation: Valuation, *, primed: bool = False) -> dict[str, bool]:
+        """Bit assignment of a (partial) valuation of variables.
+
+        Args:
+            valuation: Variable name -> value (ints within the declared range, bools).
+            primed: Produce primed bit names.
+
+        Raises:
+            SpecError: Unknown variable or a value outside its range / of the wrong type.
+        """
+        out: dict[str, bool] = {}
+        for name, value in valuation.items():
+            try:
+                var = self.spec.var(name)
+            except KeyError:
+                raise SpecError(f"unknown variable {name!r}") from None
+            number = _check_value(var, value)
+            for i, bit in enumerate(self.bits[name]):
+                out[prime_name(bit) if primed else bit] = bool((number >> i) & 1)
+        return out
+
+    def decode(self, assignment: Mapping[str, bool]) -> dict[str, int | bool]:
+        """Variable values of a bit assignment; primed variables get a trailing ``'``.
+
+        Variables none of whose bits are assigned are left out; missing bits read as 0.
+        """
+        out: dict[str, int | bool] = {}
+        for var in self.spec.variables:
+            for primed in (False, True):
+                names = self.bits[var.name]
+                if primed:
+                    names = tuple(prime_name(b) for b in names)
+                if names and not any(n in assignment for n in names):
+                    continue
+                number = sum(1 << i for i, n in enumerate(names) if assignment.get(n, False))
+                key = var.name + ("'" if primed else "")
+                if not names and primed:
+                    continue
+                out[key] = bool(number) if var.is_bool else var.lo + number
+        return out
+
+    def state_bdd(self, valuation: Valuation, *, primed: bool = False) -> BDD:
+        """The cube of a (partial) valuation."""
+        return self.bdd.cube(self.encode_state(valuation, primed=primed))
+
+    def count_states(self, u: BDD) -> int:
+        """Number of assignments to the unprimed bits satisfying `u` (over unprimed bits)."""
+        support = self.bdd.support(u)
+        extra = support - set(self.unprimed_bits)
+        if extra:
+            raise ValueError(f"count_states: BDD depends on non-state bits {sorted(extra)[:3]}")
+        return int(round(self.bdd.count(u, nvars=len(self.unprimed_bits))))
+
+    # ------------------------------------------------------------------ range constraints
+
+    def range_constraint(self, var: Variable, *, primed: bool = False) -> BDD | None:
+        """``v - lo <= hi - lo`` over `var`'s bits, or None when the range is a power of two."""
+        n = bit_count(var)
+        if var.is_bool or 2**n == var.size:
+            return None
+        bits = tuple(self._bit(b, primed) for b in self.bits[var.name])
+        return self._less(bits, self._const_vector(var.size), strict=True)
+
+    def legal(self, variables: Iterable[Variable], *, primed: bool = False) -> BDD:
+        """Conjunction of the range constraints of `variables`."""
+        u = self.bdd.true
+        for var in variables:
+            c = self.range_constraint(var, primed=primed)
+            if c is not None:
+                u &= c
+        return u
+
+    # ------------------------------------------------------------------ expressions
+
+    def expr_to_bdd(self, expr: Expr) -> BDD:
+        """Compiles a Boolean formula.
+
+        Raises:
+            SpecError: Undeclared variable, or a Boolean/integer type mismatch.
+        """
+        r = self._compile(expr)
+        if isinstance(r, Term):
+            raise SpecError(f"integer term used as a formula: {_show(expr)}")
+        return r
+
+    def term(self, expr: Expr) -> Term:
+        """Compiles an integer term."""
+        r = self._compile(expr)
+        if not isinstance(r, Term):
+            raise SpecError(f"formula used as an integer term: {_show(expr)}")
+        return r
+
+    def _bit(self, name: str, primed: bool) -> BDD:
+        return self.bdd.var(prime_name(name) if primed else name)
+
+    def _compile(self, e: Expr) -> BDD | Term:
+        key = id(e)
+        hit = self._memo.get(key)
+        if hit is not None and hit[0] is e:
+            return hit[1]
+        r = self._compile_node(e)
+        self._memo[key] = (e, r)
+        return r
+
+    def _compile_node(self, e: Expr) -> BDD | Term:
+        if isinstance(e, BoolConst):
+            return self.bdd.true if e.value else self.bdd.false
+        if isinstance(e, IntConst):
+            return Term((), int(e.value))
+        if isinstance(e, Var):
+            return self._var(e)
+        if isinstance(e, Not):
+            return ~self.expr_to_bdd(e.arg)
+        if isinstance(e, BinOp):
+            return self._binop(e)
+        if isinstance(e, Add):
+            return self._add(self.term(e.left), self.term(e.right))
+        if isinstance(e, Compare):
+            return self._compare(e.op, self.term(e.left), self.term(e.right))
+        raise SpecError(f"unknown expression node {type(e).__name__}")
+
+    def _var(self, e: Var) -> BDD | Term:
+        try:
+            var = self.spec.var(e.name)
+        except KeyError:
+            raise SpecError(f"undeclared variable {e.name!r}") from None
+        bits = tuple(self._bit(b, e.primed) for b in self.bits[e.name])
+        if var.is_bool:
+            return bits[0]
+        return Term(bits, var.lo)
+
+    def _binop(self, e: BinOp) -> BDD:
+        a = self.expr_to_bdd(e.left)
+        b = self.expr_to_bdd(e.right)
+        if e.op == "&":
+            return a & b
+        if e.op == "|":
+            return a | b
+        if e.op == "->":
+            return ~a | b
+        if e.op == "<->":
+            return a.equiv(b)
+        if e.op == "^":
+            return ~a.equiv(b)
+        raise SpecError(f"unknown operator {e.op!r}")
+
+    # ------------------------------------------------------------------ arithmetic
+
+    def _add(self, a: Term, b: Term) -> Term:
+        return Term(self._adder(a.bits, b.bits), a.offset + b.offset)
+
+    def _adder(self, a: Sequence[BDD], b: Sequence[BDD]) -> tuple[BDD, ...]:
+        """Ripple-carry sum of two unsigned little-endian vectors, carry kept (no wrap)."""
+        if not a:
+            return tuple(b)
+        if not b:
+            return tuple(a)
+        f = self.bdd.false
+        n = max(len(a), len(b))
+        carry = f
+        out = []
+        for i in range(n):
+            x = a[i] if i < len(a) else f
+            y = b[i] if i < len(b) else f
+            half = ~x.equiv(y)
+            out.append(~half.equiv(carry))
+            carry = (x & y) | (carry & half)
+        out.append(carry)
+        return tuple(out)
+
+    def _const_vector(self, value: int) -> tuple[BDD, ...]:
+        return tuple(self.bdd.true if bit else self.bdd.false
+                     for bit in _const_bits(value, value.bit_length()))
+
+    def _compare(self, op: str, a: Term, b: Term) -> BDD:
+        """`a op b` on true integer values."""
+        d = b.offset - a.offset  # a op b  <=>  ua op ub + d
+        ua, ub = a.bits, b.bits
+        if d > 0:
+            ub = self._adder(ub, self._const_vector(d))
+        elif d < 0:
+            ua = self._adder(ua, self._const_vector(-d))
+        if op == "=":
+            return self._equal(ua, ub)
+        if op == "!=":
+            return ~self._equal(ua, ub)
+        if op == "<":
+            return self._less(ua, ub, strict=True)
+        if op == "<=":
+            return self._less(ua, ub, strict=False)
+        if op == ">":
+            return self._less(ub, ua, strict=True)
+        if op == ">=":
+            return self._less(ub, ua, strict=False)
+        raise SpecError(f"unknown comparison {op!r}")
+
+    def _equal(self, a: Sequence[BDD], b: Sequence[BDD]) -> BDD:
+        f = self.bdd.false
+        u = self.bdd.true
+        for i in range(max(len(a), len(b))):
+            x = a[i] if i < len(a) else f
+            y = b[i] if i < len(b) else f
+            u &= x.equiv(y)
+        return u
+
+    def _less(self, a: Sequence[BDD], b: Sequence[BDD], *, strict: bool) -> BDD:
+        """unsigned(a) < unsigned(b) (or <= when not strict), built from the LSB up."""
+        f = self.bdd.false
+        lt = f if strict else self.bdd.true
+        for i in range(max(len(a), len(b))):
+            x = a[i] if i < len(a) else f
+            y = b[i] if i < len(b) else f
+            lt = (~x & y) | (x.equiv(y) & lt)
+        return lt
+
+
+def _const_bits(value: int, width: int) -> tuple[bool, ...]:
+    """Little-endian bits of a non-negative constant, at least `width` long."""
+    n = max(width, value.bit_length())
+    return tuple(bool((value >> i) & 1) for i in range(n))
+
+
+def _check_value(var: Variable, value: int | bool) -> int:
+    if var.is_bool:
+        if not isinstance(value, bool | int) or value not in (0, 1):
+            raise SpecError(f"variable {var.name}: {value!r} is not a Boolean value")
+        return int(value)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise SpecError(f"variable {var.name}: {value!r} is not an integer")
+    if not var.lo <= value <= var.hi:
+        raise SpecError(f"variable {var.name}: {value} outside {var.lo}...{var.hi}")
+    return value - var.lo
+
+
+def _show(e: Expr) -> str:
+    text = repr(e)
+    return text if len(text) <= 80 else text[:77] + "..."

@@ -1,0 +1,219 @@
+"""The GR(1) triple fixpoint (transition-based, as in Slugs) and realizability checks.
+
+The winning region is (Piterman, Pnueli and Sa'ar, VMCAI 2006; Bloem, Jobstmann, Piterman,
+Pnueli and Sa'ar, JCSS 78(3), 2012, section 5, with goals and assumptions taken as transition
+predicates, as Slugs takes them):
+
+    Z = nu Z. AND_j mu Y. OR_i nu X. cox((rho_s & G_j & Z') | (rho_s & Y') | (rho_s & !A_i & X'))
+
+with ``cox`` from :meth:`synthesis.game.Game.cpre`. One function per fixpoint level:
+:func:`nu_z` (outer, over the goals), :func:`mu_y` (the attractor to ``G_j & Z'``, layer by
+layer) and :func:`nu_x` (the states that can stay while assumption ``A_i`` is never met).
+Because ``exists y'`` distributes over ``|``, the part of the target that does not depend on X
+is quantified once per Y iterate.
+
+Two exact accelerations (both keep the fixpoint's value and its iterates):
+
+* Z is updated after each goal (``Z := Z & Y_j``, chaotic iteration); it stops after a full pass
+  without change, so in the last pass every ``mu Y`` ran with the final Z.
+* ``nu X`` for goal j, Y-iterate r and assumption i starts from its value in the previous pass
+  instead of TRUE: Z and every Y-iterate only shrink from pass to pass, so that value is a
+  pre-fixpoint above the new greatest fixpoint and the descending iteration reaches it.
+
+The iterates of the last pass are kept in :class:`Solution` for strategy extraction:
+``y_layers[j][r]`` is the r-th iterate of ``mu Y`` for goal j (increasing; the last one equals
+Z) and ``x_layers[j][r][i]`` the ``nu X`` fixpoint for assumption i in that iterate.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from synthesis.encoding import BDD
+from synthesis.game import Game
+
+__all__ = [
+    "Solution",
+    "losing_initial_inputs",
+    "mu_y",
+    "nu_x",
+    "nu_z",
+    "realizable",
+    "solve",
+    "winning_initial_states",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """The winning region and the fixpoint iterates of a solved game.
+
+    Attributes:
+        game: The game.
+        winning: Z, the system's winning region (unprimed bits).
+        y_layers: ``y_layers[j][r]``: r-th iterate of mu Y for goal j, r = 0 first.
+        x_layers: ``x_layers[j][r][i]``: nu X fixpoint for goal j, iterate r, assumption i.
+        iterations: Passes of the outer nu Z loop.
+        y_iterations: Total mu Y iterations over all passes.
+    """
+
+    game: Game
+    winning: BDD
+    y_layers: tuple[tuple[BDD, ...], ...]
+    x_layers: tuple[tuple[tuple[BDD, ...], ...], ...]
+    iterations: int
+    y_iterations: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class _Attractor:
+    """Result of one mu Y: its value, iterates, and the nu X values at the limit."""
+
+    y: BDD
+    y_layers: tuple[BDD, ...]
+    x_layers: tuple[tuple[BDD, ...], ...]
+    x_limit: tuple[BDD, ...]
+
+
+def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None) -> BDD:
+    """nu X. cox(reach | (rho_s & !A_i & X')), where `reach` is already ``exists y'. rho_s & T``.
+
+    Args:
+        game: The game.
+        reach: ``exists y'. rho_s & ((G_j & Z') | Y')`` (unprimed bits and primed inputs).
+        assumption: A_i (a transition predicate).
+        start: A pre-fixpoint above the greatest fixpoint (TRUE when None).
+
+    Returns:
+        The greatest fixpoint (unprimed bits).
+    """
+    bdd = game.bdd
+    if assumption == bdd.true:
+        return game.env_forall(reach)
+    not_a = ~assumption
+    x = bdd.true if start is None else start
+    while True:
+        moves = reach | game.sys_exists(not_a & game.prime(x))
+        x_new = game.env_forall(moves)
+        if x_new == x:
+            return x
+        x = x_new
+
+
+def mu_y(game: Game, goal: BDD, z: BDD, warm: _Attractor | None = None) -> _Attractor:
+    """mu Y. OR_i nu X. cox((rho_s & G_j & Z') | (rho_s & Y') | (rho_s & !A_i & X')).
+
+    Args:
+        game: The game.
+        goal: G_j (a transition predicate).
+        z: The current Z (unprimed bits).
+        warm: This goal's result from the previous nu Z pass (for warm-starting nu X).
+
+    Returns:
+        The least fixpoint with its iterates.
+    """
+    bdd = game.bdd
+    to_goal = game.sys_exists(goal & game.prime(z))
+    y = bdd.false
+    layers: list[BDD] = []
+    xs_per_layer: list[tuple[BDD, ...]] = []
+    while True:
+        r = len(layers)
+        reach = to_goal if y == bdd.false else to_goal | game.sys_exists(game.prime(y))
+        xs = tuple(
+            nu_x(game, reach, a, _warm_start(warm, r, i)) for i, a in enumerate(game.env_prog)
+        )
+        y_new = _disjoin(bdd, xs)
+        if y_new == y:
+            return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs)
+        layers.append(y_new)
+        xs_per_layer.append(xs)
+        y = y_new
+
+
+def _warm_start(warm: _Attractor | None, r: int, i: int) -> BDD | None:
+    if warm is None:
+        return None
+    if r < len(warm.x_layers):
+        return warm.x_layers[r][i]
+    return warm.x_limit[i]
+
+
+def _disjoin(bdd: object, us: Sequence[BDD]) -> BDD:
+    out = us[0]
+    for u in us[1:]:
+        out = out | u
+    return out
+
+
+def nu_z(game: Game) -> Solution:
+    """nu Z. AND_j mu Y ... (chaotic iteration; see the module docstring)."""
+    bdd = game.bdd
+    z = bdd.true
+    results: list[_Attractor | None] = [None] * len(game.sys_prog)
+    passes = 0
+    y_iterations = 0
+    while True:
+        passes += 1
+        changed = False
+        for j, goal in enumerate(game.sys_prog):
+            att = mu_y(game, goal, z, results[j])
+            results[j] = att
+            y_iterations += len(att.y_layers) + 1
+            z_new = z & att.y
+            if z_new != z:
+                z = z_new
+                changed = True
+        if not changed:
+            break
+    final = [a for a in results if a is not None]
+    return Solution(
+        game=game,
+        winning=z,
+        y_layers=tuple(a.y_layers for a in final),
+        x_layers=tuple(a.x_layers for a in final),
+        iterations=passes,
+        y_iterations=y_iterations,
+    )
+
+
+def solve(game: Game) -> Solution:
+    """Solves the game: the winning region Z and the iterates for strategy extraction."""
+    return nu_z(game)
+
+
+def realizable(solution: Solution, robotics: bool = False) -> bool:
+    """Whether the spec is realizable.
+
+    Args:
+        solution: A solved game.
+        robotics: Slugs' ``--sysInitRoboticsSemantics``: every state satisfying
+            theta_e & theta_s must be winning. Otherwise (Slugs' default): for every input
+            satisfying theta_e some output satisfies theta_s and is winning.
+    """
+    game = solution.game
+    bdd = game.bdd
+    if robotics:
+        return (game.env_init & game.sys_init & ~solution.winning) == bdd.false
+    return losing_initial_inputs(solution) == bdd.false
+
+
+def losing_initial_inputs(solution: Solution) -> BDD:
+    """Inputs satisfying theta_e for which no output satisfies theta_s inside Z (default)."""
+    game = solution.game
+    kit = game.encoding.kit
+    answerable = kit.and_exists(game.sys_init, solution.winning, game.output_bits)
+    return game.env_init & ~answerable
+
+
+def winning_initial_states(solution: Solution, robotics: bool = False) -> BDD:
+    """Initial states the strategy may start from: theta_e & theta_s & Z.
+
+    In the default semantics the strategy, given initial inputs, picks one such state; in the
+    robotics semantics all states of theta_e & theta_s must be among them. The argument
+    `robotics` is accepted for symmetry; the set is the same.
+    """
+    del robotics
+    game = solution.game
+    return game.env_init & game.sys_init & solution.winning

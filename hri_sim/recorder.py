@@ -1,0 +1,681 @@
+"""Rerun recorder: an episode observer that writes the cell's 3D scene, plots and events to .rrd."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+import weakref
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+APP_ID = "hri_cell"
+
+# Timelines: one time type each (the Rerun docs: a timeline keeps one type).
+SIM_TIME = "sim_time"  # duration, simulated seconds
+SPEC_STEP = "spec_step"  # sequence, index of the spec-level (strategy) step
+
+# Entity paths.
+WORLD = "world"
+BODY = "world/{group}/{body}"  # one entity per MuJoCo body, world-frame pose
+LASER = "world/robot/laser_scan"  # laser hits, world frame
+HEAD_CAMERA = "camera/head"
+PLOTS = "plots"
+BACKLOG = "plots/backlog"  # backlog in percent
+BACKLOG_LOWER = "plots/backlog/lower_bound"
+BACKLOG_UPPER = "plots/backlog/upper_bound"
+STATE = "plots/state"  # one child per spec variable: plots/state/RS, plots/state/Go, ...
+WRIST_FORCE = "plots/wrist_force"
+EVENTS = "events"
+
+# Body groups (second path element under /world).
+GROUP_CELL = "cell"  # static bodies: floor, counters, desks, stations
+GROUP_ROBOT = "robot"
+GROUP_PEOPLE = "people"
+GROUP_ITEMS = "items"
+GROUP_OTHER = "objects"
+
+_GROUP_KEYWORDS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    (GROUP_PEOPLE, ("person", "people", "human", "worker", "pedestrian")),
+    (GROUP_ITEMS, ("item", "deliverable", "work", "folder", "box", "tray")),
+    (GROUP_ROBOT, ("robot", "hsr", "base", "arm", "torso", "head", "gripper", "wrist")),
+)
+
+# MuJoCo mjtGeom values (stable since MuJoCo 2.x).
+_GEOM_KINDS = {0: "plane", 2: "sphere", 3: "capsule", 4: "ellipsoid", 5: "cylinder", 6: "box",
+               7: "mesh"}
+_PLANE_HALF_EXTENT = 5.0  # metres, drawn for infinite planes (MuJoCo size 0)
+_PLANE_THICKNESS = 0.001  # metres (half thickness of the drawn plane slab)
+
+_EPS = 1e-9  # seconds, tolerance of the sampling schedule
+
+_LEVELS = {"debug": rr.TextLogLevel.DEBUG, "info": rr.TextLogLevel.INFO,
+           "warn": rr.TextLogLevel.WARN, "warning": rr.TextLogLevel.WARN,
+           "error": rr.TextLogLevel.ERROR, "critical": rr.TextLogLevel.CRITICAL}
+
+
+@dataclasses.dataclass(frozen=True)
+class GeomShape:
+    """One visual MuJoCo geom, described in its body's frame.
+
+    Attributes:
+        name: Geom name (``geom<id>`` when unnamed).
+        body: Name of the body the geom is attached to (``world`` for the world body).
+        kind: One of ``box``, ``sphere``, ``capsule``, ``cylinder``, ``ellipsoid``, ``plane``,
+            ``mesh``.
+        size: MuJoCo ``geom_size`` (3 floats, metres; meaning depends on ``kind``).
+        pos: Position in the body frame (3 floats, metres).
+        quat: Orientation in the body frame, MuJoCo order (w, x, y, z).
+        rgba: Colour, 4 floats in [0, 1] (the material's colour when the geom has one).
+        vertices: Mesh vertices (n, 3) in the geom frame, only for ``mesh``.
+        faces: Mesh triangles (m, 3) as vertex indices, only for ``mesh``.
+    """
+
+    name: str
+    body: str
+    kind: str
+    size: tuple[float, float, float]
+    pos: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+    rgba: tuple[float, float, float, float]
+    vertices: np.ndarray | None = None
+    faces: np.ndarray | None = None
+
+
+def model_geometry(model: Any, groups: Sequence[int] = (0, 1, 2)) -> list[GeomShape]:
+    """Describes every visible geom of a MuJoCo model.
+
+    Works on any ``mujoco.MjModel``: only ``geom_*``, ``mat_rgba``, ``mesh_*`` and names are
+    read. Geoms whose group is not in ``groups`` (MuJoCo's viewer shows groups 0-2 by default;
+    collision-only geoms usually sit in group 3) or whose alpha is 0 are left out, as are
+    height fields and SDFs.
+
+    Args:
+        model: A ``mujoco.MjModel``.
+        groups: Geom groups to include.
+
+    Returns:
+        One ``GeomShape`` per visible geom, in model order.
+    """
+    shapes = []
+    for g in range(model.ngeom):
+        kind = _GEOM_KINDS.get(int(model.geom_type[g]))
+        if kind is None or int(model.geom_group[g]) not in groups:
+            continue
+        rgba = model.geom_rgba[g]
+        if int(model.geom_matid[g]) >= 0:
+            rgba = model.mat_rgba[int(model.geom_matid[g])]
+        if float(rgba[3]) <= 0.0:
+            continue
+        vertices = faces = None
+        if kind == "mesh":
+            m = int(model.geom_dataid[g])
+            v0, nv = int(model.mesh_vertadr[m]), int(model.mesh_vertnum[m])
+            f0, nf = int(model.mesh_faceadr[m]), int(model.mesh_facenum[m])
+            vertices = np.array(model.mesh_vert[v0:v0 + nv], dtype=np.float32)
+            faces = np.array(model.mesh_face[f0:f0 + nf], dtype=np.uint32)
+        shapes.append(GeomShape(
+            name=_name(model, "geom", g), body=_name(model, "body", int(model.geom_bodyid[g])),
+            kind=kind, size=_floats(model.geom_size[g]), pos=_floats(model.geom_pos[g]),
+            quat=_floats(model.geom_quat[g]), rgba=_floats(rgba), vertices=vertices, faces=faces))
+    return shapes
+
+
+def body_entity_paths(model: Any) -> dict[str, str]:
+    """Maps each body name to its entity path ``world/<group>/<body>``.
+
+    Bodies are logged flat (siblings, each with its world-frame pose), grouped by the kind of
+    their root body (the ancestor that is a child of the world body): bodies that can never
+    move (no joint and no mocap in their chain) go to ``world/cell``; moving ones to
+    ``world/robot``, ``world/people``, ``world/items`` or ``world/objects`` by the root's name.
+
+    Args:
+        model: A ``mujoco.MjModel``.
+
+    Returns:
+        Body name -> entity path, for every body including ``world``.
+    """
+    moving = moving_bodies(model)
+    paths = {}
+    for b in range(model.nbody):
+        name = _name(model, "body", b)
+        group = _group_of(_name(model, "body", _root_of(model, b))) if moving[b] else GROUP_CELL
+        paths[name] = BODY.format(group=group, body=rr.escape_entity_path_part(name))
+    return paths
+
+
+def moving_bodies(model: Any) -> np.ndarray:
+    """Returns a bool array: True for bodies whose pose can change (joint or mocap in chain)."""
+    moving = np.zeros(model.nbody, dtype=bool)
+    for b in range(1, model.nbody):  # parents come before children in MuJoCo
+        own = int(model.body_dofnum[b]) > 0 or int(model.body_mocapid[b]) >= 0
+        moving[b] = own or moving[int(model.body_parentid[b])]
+    return moving
+
+
+def _root_of(model: Any, b: int) -> int:
+    while b != 0 and int(model.body_parentid[b]) != 0:
+        b = int(model.body_parentid[b])
+    return b
+
+
+def _group_of(root_name: str) -> str:
+    lowered = root_name.lower()
+    for group, words in _GROUP_KEYWORDS:
+        if any(w in lowered for w in words):
+            return group
+    return GROUP_OTHER
+
+
+def _name(model: Any, kind: str, i: int) -> str:
+    import mujoco  # the model's own enum; recorder never touches MjData
+
+    obj = {"geom": mujoco.mjtObj.mjOBJ_GEOM, "body": mujoco.mjtObj.mjOBJ_BODY}[kind]
+    return mujoco.mj_id2name(model, obj, i) or (f"{kind}{i}" if i else "world")
+
+
+def _floats(a: Iterable[float]) -> tuple[float, ...]:
+    return tuple(float(x) for x in a)
+
+
+def _xyzw(wxyz: np.ndarray) -> np.ndarray:
+    """MuJoCo quaternions (w, x, y, z) -> Rerun's (x, y, z, w), along the last axis."""
+    return np.asarray(wxyz, dtype=np.float32)[..., [1, 2, 3, 0]]
+
+
+def _rotate(wxyz: Sequence[float], v: np.ndarray) -> np.ndarray:
+    """Rotates vector v by the unit quaternion (w, x, y, z)."""
+    w, x, y, z = wxyz
+    u = np.array([x, y, z])
+    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+
+
+def _matrix(wxyz: Sequence[float]) -> np.ndarray:
+    """Rotation matrix of the unit quaternion (w, x, y, z)."""
+    return np.column_stack([_rotate(wxyz, e) for e in np.eye(3)])
+
+
+def _rgba8(rgba: Sequence[float]) -> list[int]:
+    return [int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba]
+
+
+def geometry_archetypes(shapes: Sequence[GeomShape]) -> dict[str, Any]:
+    """Groups one body's shapes into Rerun archetypes, keyed by child entity name.
+
+    Primitive shapes of one kind become one batched archetype (``boxes``, ``capsules``, ...)
+    with per-instance centres and rotations in the body frame; meshes are one ``Mesh3D``
+    each. Capsules are shifted by half their length because Rerun's start at the origin and
+    run along +z, whereas MuJoCo's are centred.
+
+    Args:
+        shapes: Shapes attached to one body.
+
+    Returns:
+        Child entity name -> archetype, to be logged static below the body's path.
+    """
+    by_kind: dict[str, list[GeomShape]] = {}
+    for s in shapes:
+        by_kind.setdefault(s.kind, []).append(s)
+    out: dict[str, Any] = {}
+    for kind, group in by_kind.items():
+        quats = [rr.Quaternion(xyzw=_xyzw(np.array(s.quat))) for s in group]
+        colors = [_rgba8(s.rgba) for s in group]
+        centers = [list(s.pos) for s in group]
+        if kind == "box":
+            out["boxes"] = rr.Boxes3D(half_sizes=[list(s.size) for s in group], centers=centers,
+                                      quaternions=quats, colors=colors, fill_mode="solid")
+        elif kind == "plane":
+            half = [[s.size[0] or _PLANE_HALF_EXTENT, s.size[1] or _PLANE_HALF_EXTENT,
+                     _PLANE_THICKNESS] for s in group]
+            out["planes"] = rr.Boxes3D(half_sizes=half, centers=centers, quaternions=quats,
+                                       colors=colors, fill_mode="solid")
+        elif kind == "sphere":
+            out["spheres"] = rr.Ellipsoids3D(half_sizes=[[s.size[0]] * 3 for s in group],
+                                             centers=centers, quaternions=quats, colors=colors,
+                                             fill_mode="solid")
+        elif kind == "ellipsoid":
+            out["ellipsoids"] = rr.Ellipsoids3D(half_sizes=[list(s.size) for s in group],
+                                                centers=centers, quaternions=quats,
+                                                colors=colors, fill_mode="solid")
+        elif kind == "cylinder":
+            out["cylinders"] = rr.Cylinders3D(lengths=[2 * s.size[1] for s in group],
+                                              radii=[s.size[0] for s in group], centers=centers,
+                                              quaternions=quats, colors=colors,
+                                              fill_mode="solid")
+        elif kind == "capsule":
+            starts = [list(np.array(s.pos) + _rotate(s.quat, np.array([0.0, 0.0, -s.size[1]])))
+                      for s in group]
+            out["capsules"] = rr.Capsules3D(lengths=[2 * s.size[1] for s in group],
+                                            radii=[s.size[0] for s in group], translations=starts,
+                                            quaternions=quats, colors=colors, fill_mode="solid")
+        elif kind == "mesh":
+            for s in group:
+                if s.vertices is None or s.faces is None:
+                    continue
+                verts = np.asarray(s.pos) + s.vertices.astype(float) @ _matrix(s.quat).T
+                out[f"mesh_{rr.escape_entity_path_part(s.name)}"] = rr.Mesh3D(
+                    vertex_positions=verts.astype(np.float32), triangle_indices=s.faces,
+                    albedo_factor=_rgba8(s.rgba))
+    return out
+
+
+def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
+    """The default viewer layout: the 3D cell beside backlog / robot-state plots and events.
+
+    Args:
+        camera: Whether to add a 2D view of the head camera below the 3D view.
+
+    Returns:
+        A Rerun blueprint, active on the ``sim_time`` timeline.
+    """
+    left: rrb.Container | rrb.View = rrb.Spatial3DView(origin=f"/{WORLD}", name="cell")
+    if camera:
+        left = rrb.Vertical(left, rrb.Spatial2DView(origin=f"/{HEAD_CAMERA}", name="head camera"),
+                            row_shares=[3, 1])
+    right = rrb.Vertical(
+        rrb.TimeSeriesView(origin=f"/{BACKLOG}", name="backlog [%]"),
+        rrb.TimeSeriesView(origin=f"/{STATE}", name="robot and spec state"),
+        rrb.TimeSeriesView(origin=f"/{WRIST_FORCE}", name="wrist force [N]"),
+        rrb.TextLogView(origin=f"/{EVENTS}", name="events"),
+        row_shares=[3, 3, 2, 3],
+    )
+    return rrb.Blueprint(rrb.Horizontal(left, right, column_shares=[3, 2]),
+                         rrb.TimePanel(timeline=SIM_TIME), collapse_panels=False)
+
+
+class _PoseBuffer:
+    """Buffers world-frame body poses and sends them as columns (one call per moving body)."""
+
+    def __init__(self, paths: Sequence[str]) -> None:
+        self.paths = list(paths)
+        self.times: list[float] = []
+        self.steps: list[int] = []
+        self.pos: list[np.ndarray] = []
+        self.quat: list[np.ndarray] = []
+
+    def add(self, t: float, step: int, pos: np.ndarray, quat_wxyz: np.ndarray) -> None:
+        self.times.append(t)
+        self.steps.append(step)
+        self.pos.append(np.array(pos, dtype=np.float32))
+        self.quat.append(_xyzw(quat_wxyz))
+
+    def __len__(self) -> int:
+        return len(self.times)
+
+    def send(self, rec: rr.RecordingStream) -> None:
+        if not self.times:
+            return
+        indexes = [rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
+                   rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))]
+        pos, quat = np.stack(self.pos), np.stack(self.quat)
+        for j, path in enumerate(self.paths):
+            rec.send_columns(path, indexes=indexes, columns=rr.Transform3D.columns(
+                translation=pos[:, j], quaternion=quat[:, j]))
+        self.times, self.steps, self.pos, self.quat = [], [], [], []
+
+
+class _ScalarBuffer:
+    """Buffers a fixed-width scalar series and sends it with ``send_columns``."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.times: list[float] = []
+        self.steps: list[int] = []
+        self.values: list[np.ndarray] = []
+
+    def add(self, t: float, step: int, values: Sequence[float]) -> None:
+        self.times.append(t)
+        self.steps.append(step)
+        self.values.append(np.asarray(values, dtype=np.float64))
+
+    def send(self, rec: rr.RecordingStream) -> None:
+        if not self.times:
+            return
+        values = np.stack(self.values)
+        rec.send_columns(self.path, indexes=[
+            rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
+            rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))],
+            columns=rr.Scalars.columns(scalars=values))
+        self.times, self.steps, self.values = [], [], []
+
+
+class _PointsBuffer:
+    """Buffers variable-length point clouds (the laser scan) for ``send_columns``."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.times: list[float] = []
+        self.steps: list[int] = []
+        self.points: list[np.ndarray] = []
+
+    def add(self, t: float, step: int, points: np.ndarray) -> None:
+        self.times.append(t)
+        self.steps.append(step)
+        self.points.append(np.asarray(points, dtype=np.float32).reshape(-1, 3))
+
+    def send(self, rec: rr.RecordingStream) -> None:
+        if not self.times:
+            return
+        lengths = [len(p) for p in self.points]
+        rec.send_columns(self.path, indexes=[
+            rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
+            rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))],
+            columns=rr.Points3D.columns(positions=np.concatenate(self.points)).partition(lengths))
+        self.times, self.steps, self.points = [], [], []
+
+
+class Recorder:
+    """Episode observer writing a Rerun recording (``.rrd``) of one episode.
+
+    The only module of the project that logs to Rerun. It uses its own ``RecordingStream``
+    (never the global one) with a file sink, so several recorders can coexist. Bulk data
+    (body poses, laser, wrist force) are buffered and sent as columns; the buffers are sent
+    and the stream flushed at least every ``flush_seconds`` of wall time, so an episode that
+    crashes leaves a readable file holding everything up to the last flush.
+
+    Observer callbacks (called by ``hri_sim.episode.run_episode``): ``on_start(world)``,
+    ``on_physics(world, t)``, ``on_spec_step(record)``, ``on_event(kind, text, level)``,
+    ``on_end(summary)``.
+
+    Args:
+        path: Output ``.rrd`` file (parent directories are created).
+        camera_hz: Head-camera image rate in Hz of simulated time; 0 disables the camera.
+        pose_hz: Body-pose (and wrist-force) sampling rate in Hz of simulated time.
+        laser_hz: Laser-scan sampling rate in Hz; 0 disables the scan.
+        levels: Backlog resolution of the spec (BL = levels is 100 %).
+        bl_max: The guarantee's upper backlog bound in spec units (drawn as a reference line).
+        flush_seconds: Longest wall time between flushes to the file.
+        camera_size: Head image (width, height) in pixels.
+    """
+
+    def __init__(self, path: str | Path, *, camera_hz: float = 0.0, pose_hz: float = 20.0,
+                 laser_hz: float = 5.0, levels: int = 30, bl_max: int = 26,
+                 flush_seconds: float = 1.0, camera_size: tuple[int, int] = (160, 120)) -> None:
+        if pose_hz <= 0:
+            raise ValueError(f"pose_hz must be > 0, got {pose_hz}")
+        if camera_hz < 0 or laser_hz < 0:
+            raise ValueError("camera_hz and laser_hz must be >= 0")
+        if levels <= 0 or not 0 < bl_max <= levels:
+            raise ValueError(f"need 0 < bl_max <= levels, got bl_max={bl_max}, levels={levels}")
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._camera_dt = 1.0 / camera_hz if camera_hz else None
+        self._pose_dt = 1.0 / pose_hz
+        self._laser_dt = 1.0 / laser_hz if laser_hz else None
+        self._levels, self._bl_max = levels, bl_max
+        self._flush_seconds = flush_seconds
+        self._camera_size = camera_size
+        self._rec = rr.RecordingStream(APP_ID, send_properties=True)
+        self._rec.save(self.path, default_blueprint=default_blueprint(camera=bool(camera_hz)))
+        self._closer = weakref.finalize(self, _close_stream, self._rec)
+        self._t = 0.0
+        self._step = 0
+        self._next_pose = self._next_laser = self._next_camera = 0.0
+        self._last_flush = time.perf_counter()
+        self._poses: _PoseBuffer | None = None
+        self._pose_index: np.ndarray | None = None
+        self._force = _ScalarBuffer(WRIST_FORCE)
+        self._laser = _PointsBuffer(LASER)
+        self._state_series: set[str] = set()
+        self.rows = {"spec_steps": 0, "events": 0, "pose_frames": 0}
+
+    # ---- observer callbacks -------------------------------------------------------------
+
+    def on_start(self, world: Any) -> None:
+        """Logs the static cell (geometry, fixed bodies, series styles) and the first poses."""
+        self._set_time(float(getattr(world, "time", 0.0)), 0)
+        self._log_series_styles()
+        model = _model_of(world)
+        names, pos, quat = world.body_poses()
+        names = list(names)
+        if model is not None:
+            paths = body_entity_paths(model)
+            moving = dict(zip((_name(model, "body", b) for b in range(model.nbody)),
+                              moving_bodies(model), strict=True))
+            self._log_geometry(model_geometry(model), paths)
+        else:  # no model exposed: every reported body is drawn as a moving frame
+            paths = {n: BODY.format(group=_group_of(n), body=rr.escape_entity_path_part(n))
+                     for n in names}
+            moving = dict.fromkeys(names, True)
+        for i, n in enumerate(names):
+            if n in paths and not moving.get(n, True):
+                self._rec.log(paths[n], rr.Transform3D(
+                    translation=pos[i], quaternion=rr.Quaternion(xyzw=_xyzw(quat[i]))),
+                    static=True)
+        keep = [i for i, n in enumerate(names) if n in paths and moving.get(n, True)]
+        self._pose_index = np.array(keep, dtype=int)
+        self._poses = _PoseBuffer([paths[names[i]] for i in keep])
+        self._rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        self.on_physics(world, self._t)
+        self._flush(force=True)
+
+    def on_physics(self, world: Any, t: float) -> None:
+        """Samples poses, wrist force, laser and camera at their rates (simulated time t, s)."""
+        self._t = float(t)
+        if t + _EPS >= self._next_pose:
+            self._next_pose = _next_tick(self._next_pose, t, self._pose_dt)
+            self._sample_poses(world, t)
+        if self._laser_dt is not None and t + _EPS >= self._next_laser:
+            self._next_laser = _next_tick(self._next_laser, t, self._laser_dt)
+            self._sample_laser(world, t)
+        if self._camera_dt is not None and t + _EPS >= self._next_camera:
+            self._next_camera = _next_tick(self._next_camera, t, self._camera_dt)
+            self._log_camera(world, t)
+        if time.perf_counter() - self._last_flush >= self._flush_seconds:
+            self._flush()
+
+    def on_spec_step(self, record: Any) -> None:
+        """Logs one spec step: backlog, every spec variable, and the decision as an event."""
+        fields = _as_dict(record)
+        step = int(_first(fields, ("step", "spec_step", "k", "index"), self._step + 1))
+        t = float(_first(fields, ("time", "sim_time", "t"), self._t))
+        inputs = dict(_as_dict(_first(fields, ("inputs", "env"), {})))
+        outputs = dict(_as_dict(_first(fields, ("outputs", "action", "sys"), {})))
+        self._flush_buffers()  # keep columns ordered before the step's rows
+        self._set_time(t, step)
+        self._step = step
+        bl_percent = _first(fields, ("backlog_percent", "bl_percent"), None)
+        if bl_percent is None and "BL" in inputs:
+            bl_percent = 100.0 * float(inputs["BL"]) / self._levels
+        if bl_percent is not None:
+            self._rec.log(BACKLOG, rr.Scalars(float(bl_percent)))
+        self._rec.log(BACKLOG_LOWER, rr.Scalars(0.0))
+        self._rec.log(BACKLOG_UPPER, rr.Scalars(100.0 * self._bl_max / self._levels))
+        for name, value in {**inputs, **outputs}.items():
+            if isinstance(value, bool | int | float | np.integer | np.floating):
+                self._log_state(str(name), float(value))
+        text = f"step {step}: inputs {_fmt(inputs)} -> {_fmt(outputs)}"
+        self._rec.log(EVENTS, rr.TextLog(text, level=rr.TextLogLevel.INFO))
+        self.rows["spec_steps"] += 1
+        self.rows["events"] += 1
+        for v in _first(fields, ("violations",), ()) or ():
+            self._log_violation(v)
+        self._flush()
+
+    def on_event(self, kind: str, text: str, level: str = "info") -> None:
+        """Logs an event (skill start/end, dropoff, worker, monitor finding) at the current time."""
+        self._set_time(self._t, self._step)
+        lvl = _LEVELS.get(str(level).lower(), rr.TextLogLevel.INFO)
+        self._rec.log(EVENTS, rr.TextLog(f"[{kind}] {text}", level=lvl))
+        self.rows["events"] += 1
+
+    def on_end(self, summary: Any) -> None:
+        """Logs the closing summary event and closes the file (writes the footer)."""
+        fields = _as_dict(summary)
+        t = float(_first(fields, ("sim_seconds", "time"), self._t))
+        self._t = max(self._t, t)
+        keys = ("spec_steps", "deliveries", "dropoffs", "backlog_min_percent",
+                "backlog_max_percent")
+        parts = {k: fields[k] for k in keys if k in fields}
+        n_g = len(fields.get("guarantee_violations", ()) or ())
+        n_a = len(fields.get("assumption_violations", ()) or ())
+        level = "error" if n_g else ("warn" if n_a else "info")
+        self.on_event("episode_end", f"{_fmt(parts)}; guarantee violations {n_g}, "
+                      f"assumption violations {n_a}", level)
+        self.close()
+
+    # ---- lifecycle ----------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Sends the buffers and closes the file; idempotent."""
+        if self._closer.alive:
+            self._flush_buffers()
+            self._closer()
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # ---- helpers ------------------------------------------------------------------------
+
+    def _set_time(self, t: float, step: int) -> None:
+        self._rec.set_time(SIM_TIME, duration=t)
+        self._rec.set_time(SPEC_STEP, sequence=step)
+
+    def _flush_buffers(self) -> None:
+        if self._poses is not None:
+            self._poses.send(self._rec)
+        self._force.send(self._rec)
+        self._laser.send(self._rec)
+
+    def _flush(self, force: bool = False) -> None:
+        if force or time.perf_counter() - self._last_flush >= self._flush_seconds:
+            self._flush_buffers()
+            self._rec.flush()
+            self._last_flush = time.perf_counter()
+
+    def _sample_poses(self, world: Any, t: float) -> None:
+        if self._poses is None or self._pose_index is None:
+            return
+        _, pos, quat = world.body_poses()
+        idx = self._pose_index
+        self._poses.add(t, self._step, np.asarray(pos)[idx], np.asarray(quat)[idx])
+        self.rows["pose_frames"] += 1
+        wrench = getattr(world, "wrist_wrench", None)
+        if wrench is not None:
+            force = np.asarray(wrench()[0], dtype=float)
+            self._force.add(t, self._step, [*force, float(np.linalg.norm(force))])
+
+    def _sample_laser(self, world: Any, t: float) -> None:
+        if not (hasattr(world, "laser_ranges") and hasattr(world, "base_pose")):
+            return
+        self._laser.add(t, self._step, laser_points(world))
+
+    def _log_camera(self, world: Any, t: float) -> None:
+        if not hasattr(world, "head_image"):
+            return
+        self._flush_buffers()
+        self._set_time(t, self._step)
+        image = np.asarray(world.head_image(*self._camera_size))
+        self._rec.log(HEAD_CAMERA, rr.Image(image).compress(jpeg_quality=75))
+
+    def _log_state(self, name: str, value: float) -> None:
+        path = f"{STATE}/{rr.escape_entity_path_part(name)}"
+        if path not in self._state_series:
+            self._state_series.add(path)
+            self._rec.log(path, rr.SeriesLines(names=name, widths=2.0), static=True)
+        self._rec.log(path, rr.Scalars(value))
+
+    def _log_violation(self, v: Any) -> None:
+        f = _as_dict(v)
+        kind = str(f.get("kind", "guarantee"))
+        level = "warn" if kind == "assumption" else "error"
+        where = f"line {f['line']}" if f.get("line") is not None else ""
+        text = (f"{kind} violated {f.get('label') or ''} {where}: {f.get('formula', '')} "
+                f"with {_fmt(_as_dict(f.get('values', {})))}")
+        self.on_event("monitor", " ".join(text.split()), level)
+
+    def _log_series_styles(self) -> None:
+        self._rec.log(BACKLOG, rr.SeriesLines(names="backlog", colors=[31, 119, 180], widths=2.5),
+                      static=True)
+        upper = 100.0 * self._bl_max / self._levels
+        for path, label in ((BACKLOG_LOWER, "lower bound 0 %"),
+                            (BACKLOG_UPPER, f"upper bound {upper:.1f} %")):
+            self._rec.log(path, rr.SeriesLines(names=label, colors=[200, 40, 40], widths=1.0),
+                          static=True)
+        self._rec.log(WRIST_FORCE, rr.SeriesLines(names=["fx", "fy", "fz", "|f|"], widths=1.0),
+                      static=True)
+
+    def _log_geometry(self, shapes: Sequence[GeomShape], paths: Mapping[str, str]) -> None:
+        by_body: dict[str, list[GeomShape]] = {}
+        for s in shapes:
+            by_body.setdefault(s.body, []).append(s)
+        for body, group in by_body.items():
+            for child, archetype in geometry_archetypes(group).items():
+                self._rec.log(f"{paths[body]}/{child}", archetype, static=True)
+        self._rec.log(paths.get("world", BODY.format(group=GROUP_CELL, body="world")),
+                      rr.Transform3D(translation=[0.0, 0.0, 0.0]), static=True)
+
+
+def _next_tick(due: float, t: float, dt: float) -> float:
+    """The first tick of the grid due + k*dt (k >= 1) after time t: rates stay exact on average."""
+    return due + dt * (np.floor((t + _EPS - due) / dt) + 1.0)
+
+
+def laser_points(world: Any, height: float = 0.2) -> np.ndarray:
+    """The laser's hits in world coordinates (n, 3); misses (inf, NaN, max range) dropped.
+
+    Uses ``world.laser_pose() -> (x, y, z, yaw)`` when the world has it, else the base pose
+    with the scanner at ``height`` metres above the floor at the base centre.
+    """
+    ranges = np.asarray(world.laser_ranges(), dtype=float)
+    angles = np.asarray(world.laser_angles(), dtype=float)
+    if hasattr(world, "laser_pose"):
+        x, y, z, yaw = world.laser_pose()
+    else:
+        (x, y, yaw), z = world.base_pose(), height
+    max_range = float(getattr(world, "laser_max_range", np.inf))
+    hit = np.isfinite(ranges) & (ranges > 0) & (ranges < max_range)
+    r, a = ranges[hit], angles[hit] + yaw
+    return np.column_stack([x + r * np.cos(a), y + r * np.sin(a), np.full(r.shape, z)])
+
+
+def _model_of(world: Any) -> Any:
+    for attr in ("model", "mj_model", "_model"):
+        m = getattr(world, attr, None)
+        if m is not None and hasattr(m, "ngeom"):
+            return m
+    physics = getattr(world, "physics", None)
+    return getattr(physics, "model", None) if physics is not None else None
+
+
+def _close_stream(rec: rr.RecordingStream) -> None:
+    rec.flush()
+    rec.disconnect()
+
+
+def _as_dict(obj: Any) -> dict[str, Any]:
+    if obj is None:
+        return {}
+    if isinstance(obj, Mapping):
+        return dict(obj)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+    if hasattr(obj, "_asdict"):
+        return dict(obj._asdict())
+    return {k: v for k, v in vars(obj).items() if not k.startswith("_")} if hasattr(
+        obj, "__dict__") else {}
+
+
+def _first(fields: Mapping[str, Any], keys: Sequence[str], default: Any) -> Any:
+    for k in keys:
+        if k in fields and fields[k] is not None:
+            return fields[k]
+    return default
+
+
+def _fmt(values: Mapping[str, Any]) -> str:
+    def one(v: Any) -> str:
+        if isinstance(v, bool | np.bool_):
+            return "1" if v else "0"
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return str(v)
+    return "{" + ", ".join(f"{k}={one(v)}" for k, v in values.items()) + "}"
+

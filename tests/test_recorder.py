@@ -1,0 +1,264 @@
+"""Tests for hri_sim.recorder: contents, row counts, crash safety and cost of a recording."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import rerun as rr
+
+from hri_sim import recorder as R
+
+_MJCF = """
+<mujoco model="recorder_test">
+  <asset>
+    <mesh name="tetra" vertex="0 0 0  0.1 0 0  0 0.1 0  0 0 0.1"/>
+    <material name="blue" rgba="0 0 1 1"/>
+  </asset>
+  <worldbody>
+    <geom name="floor" type="plane" size="0 0 0.1" rgba="0.8 0.8 0.8 1"/>
+    <body name="station_0" pos="0 0 0">
+      <geom name="counter" type="box" size="0.3 0.2 0.4" pos="0 0 0.4" rgba="0.6 0.4 0.2 1"/>
+    </body>
+    <body name="robot_base" pos="1 0 0.1">
+      <joint name="x" type="slide" axis="1 0 0"/>
+      <joint name="yaw" type="hinge" axis="0 0 1"/>
+      <geom name="base" type="cylinder" size="0.2 0.1" rgba="0.2 0.2 0.2 1"/>
+      <body name="robot_arm" pos="0 0 0.3">
+        <joint name="lift" type="slide" axis="0 0 1"/>
+        <geom name="arm" type="capsule" size="0.03 0.15" euler="0 90 0" material="blue"/>
+        <geom name="hidden" type="box" size="0.1 0.1 0.1" group="3"/>
+      </body>
+      <geom name="head" type="sphere" size="0.08" pos="0 0 0.6" rgba="1 1 1 1"/>
+    </body>
+    <body name="person_1" mocap="true" pos="2 1 0">
+      <geom name="torso" type="capsule" size="0.15 0.6" pos="0 0 0.9" rgba="0.9 0.6 0.5 1"/>
+      <geom name="hat" type="ellipsoid" size="0.1 0.1 0.05" pos="0 0 1.7" rgba="0 1 0 1"/>
+    </body>
+    <body name="item_1" pos="0 0 0.9">
+      <freejoint/>
+      <geom name="item_mesh" type="mesh" mesh="tetra" rgba="1 0 0 1"/>
+    </body>
+  </worldbody>
+</mujoco>
+"""
+
+
+class FakeWorld:
+    """The recorder-facing part of hri_sim.world.World on a small model."""
+
+    def __init__(self) -> None:
+        self.model = mujoco.MjModel.from_xml_string(_MJCF)
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, self.data)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def step(self, n: int = 1) -> None:
+        self.data.qvel[0] = 0.1
+        self.data.mocap_pos[0, 0] = 2.0 - 0.05 * self.data.time
+        mujoco.mj_step(self.model, self.data, nstep=n)
+
+    def body_poses(self):
+        names = [self.model.body(b).name or "world" for b in range(self.model.nbody)]
+        return names, self.data.xpos.copy(), self.data.xquat.copy()
+
+    def base_pose(self):
+        return float(self.data.qpos[0]) + 1.0, 0.0, float(self.data.qpos[1])
+
+    def laser_angles(self):
+        return np.linspace(-2.0, 2.0, 64)
+
+    def laser_ranges(self):
+        r = np.full(64, 3.0)
+        r[::4] = np.inf
+        return r
+
+    def wrist_wrench(self):
+        return np.array([0.0, 0.0, -1.5]), np.zeros(3)
+
+    def head_image(self, width, height):
+        return np.full((height, width, 3), 128, dtype=np.uint8)
+
+
+def fake_episode(observers, *, steps: int = 5, step_seconds: float = 2.0,
+                 physics_hz: float = 50.0, crash_at: int | None = None) -> FakeWorld:
+    """A tiny loop with the episode loop's observer protocol; raises at step ``crash_at``."""
+    world = FakeWorld()
+    substeps = round(1.0 / (physics_hz * world.model.opt.timestep))
+    for o in observers:
+        o.on_start(world)
+    for k in range(1, steps + 1):
+        if k == crash_at:
+            raise RuntimeError("injected crash")
+        for o in observers:
+            o.on_event("skill", f"navigate start (step {k})", "info")
+        for _ in range(round(step_seconds * physics_hz)):
+            world.step(substeps)
+            for o in observers:
+                o.on_physics(world, world.time)
+        record = {"step": k, "time": world.time,
+                  "inputs": {"RS": k % 4, "BL": 10 + k, "O1": k == 2, "HF": k > 3, "tries": 0},
+                  "outputs": {"Go": (k + 1) % 4},
+                  "violations": [{"kind": "assumption", "label": "phi_d1", "line": 12,
+                                  "formula": "BL' >= BL - 2", "values": {"BL": 10}}]
+                  if k == 3 else []}
+        for o in observers:
+            o.on_spec_step(record)
+    for o in observers:
+        o.on_end({"sim_seconds": world.time, "spec_steps": steps, "guarantee_violations": [],
+                  "assumption_violations": [{}]})
+    return world
+
+
+def read_rows(path: Path) -> dict[str, int]:
+    """Entity path -> number of temporal rows (static rows counted as well) in an .rrd."""
+    rows: dict[str, int] = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # files without footer (crash) are read by a scan
+        for chunk in rr.chunk.RrdReader(path).stream():
+            rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+    return rows
+
+
+def rerun_cli() -> str:
+    exe = shutil.which("rerun") or str(Path(sys.executable).with_name("rerun"))
+    if not Path(exe).exists():
+        pytest.skip("the rerun CLI is not installed")
+    return exe
+
+
+def test_model_geometry_covers_every_visible_primitive() -> None:
+    model = mujoco.MjModel.from_xml_string(_MJCF)
+    shapes = {s.name: s for s in R.model_geometry(model)}
+    assert "hidden" not in shapes  # group 3 (collision) left out
+    assert {shapes[n].kind for n in shapes} == {"plane", "box", "cylinder", "capsule", "sphere",
+                                                "ellipsoid", "mesh"}
+    assert shapes["arm"].rgba == (0.0, 0.0, 1.0, 1.0)  # material colour wins
+    assert shapes["item_mesh"].vertices is not None and shapes["item_mesh"].vertices.shape == (4, 3)
+    assert shapes["counter"].size == pytest.approx((0.3, 0.2, 0.4))
+
+
+def test_body_paths_group_static_and_moving_bodies() -> None:
+    model = mujoco.MjModel.from_xml_string(_MJCF)
+    paths = R.body_entity_paths(model)
+    assert paths["station_0"] == "world/cell/station_0"
+    assert paths["robot_arm"] == "world/robot/robot_arm"
+    assert paths["person_1"] == "world/people/person_1"
+    assert paths["item_1"] == "world/items/item_1"
+
+
+def test_capsule_is_shifted_to_start_at_its_end_cap() -> None:
+    shape = R.GeomShape(name="c", body="b", kind="capsule", size=(0.1, 0.5, 0.0),
+                        pos=(1.0, 2.0, 3.0), quat=(1.0, 0.0, 0.0, 0.0), rgba=(1, 1, 1, 1))
+    caps = R.geometry_archetypes([shape])["capsules"]
+    start = caps.translations.as_arrow_array().to_pylist()[0]
+    assert start == pytest.approx([1.0, 2.0, 2.5])
+
+
+def test_recording_contents_and_row_counts(tmp_path: Path) -> None:
+    path = tmp_path / "ep.rrd"
+    rec = R.Recorder(path, pose_hz=10.0, laser_hz=5.0)
+    fake_episode([rec], steps=5, step_seconds=2.0)
+    rows = read_rows(path)
+    assert rows["/plots/backlog"] == 5 + 1  # one per spec step + the static style row
+    assert rows["/plots/backlog/upper_bound"] == 5 + 1
+    assert rows["/plots/state/Go"] == 5 + 1
+    # one decision per step + one skill event per step + 1 monitor finding + the end event
+    assert rows["/events"] == 5 + 5 + 1 + 1
+    assert rec.rows["pose_frames"] == 1 + 10 * 10  # on_start + 10 Hz for 10 s
+    assert rows["/world/robot/robot_base"] == rec.rows["pose_frames"]
+    assert rows["/world/people/person_1"] == rec.rows["pose_frames"]
+    assert rows["/world/cell/station_0"] == 1  # static pose, logged once
+    assert rows["/world/cell/station_0/boxes"] == 1
+    assert rows["/world/robot/robot_arm/capsules"] == 1
+    assert rows["/world/items/item_1/mesh_item_mesh"] == 1
+    assert rows["/world/robot/laser_scan"] == 1 + 5 * 10
+    assert "/camera/head" not in rows  # camera off by default
+
+
+def test_recording_passes_rerun_rrd_verify(tmp_path: Path) -> None:
+    path = tmp_path / "ep.rrd"
+    fake_episode([R.Recorder(path, camera_hz=1.0)], steps=3)
+    assert read_rows(path)["/camera/head"] == 1 + 6  # t = 0 s, 1 s, ..., 6 s
+    verify(path)
+
+
+def test_event_levels_follow_violation_kind(tmp_path: Path) -> None:
+    path = tmp_path / "ep.rrd"
+    fake_episode([R.Recorder(path)], steps=3)
+    levels = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in rr.chunk.RrdReader(path).stream():
+            if chunk.entity_path == "/events":
+                batch = chunk.to_record_batch()
+                col = next(c for c in batch.schema.names if c.endswith("level"))
+                levels += [x[0] for x in batch.column(col).to_pylist()]
+    assert levels.count("WARN") == 2  # the assumption finding and the end summary
+    assert "ERROR" not in levels
+
+
+def verify(path: Path, *, footer: bool = True) -> None:
+    args = [rerun_cli(), "rrd", "verify", str(path)]
+    if not footer:
+        args[3:3] = ["--check-footers", "false"]
+    out = subprocess.run(args, check=False, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+
+
+def test_crash_mid_episode_leaves_a_readable_file(tmp_path: Path) -> None:
+    path = tmp_path / "crash.rrd"
+    rec = R.Recorder(path, flush_seconds=0.0)
+    with pytest.raises(RuntimeError, match="injected crash"):
+        fake_episode([rec], steps=6, crash_at=4)
+    # The recorder is still open (no on_end): everything up to the crash is in the file.
+    rows = read_rows(path)
+    assert rows["/plots/backlog"] == 3 + 1
+    assert rows["/world/robot/robot_base"] == 1 + 3 * 2 * 20
+    verify(path, footer=False)
+    rec.close()  # what the interpreter's exit (or a ``with`` block) does
+    verify(path)
+    assert read_rows(path)["/plots/backlog"] == 3 + 1
+
+
+_CRASH_SCRIPT = """
+import os, sys
+sys.path.insert(0, {tests!r})
+import test_recorder as T
+from hri_sim.recorder import Recorder
+class Crash(Recorder):
+    def on_spec_step(self, record):
+        super().on_spec_step(record)
+        if record["step"] == 2:
+            {how}
+T.fake_episode([Crash({path!r}, flush_seconds=0.0)], steps=5)
+"""
+
+
+@pytest.mark.parametrize(("how", "code"), [("raise SystemError('boom')", 1), ("os._exit(3)", 3)])
+def test_crashed_process_leaves_a_readable_file(tmp_path: Path, how: str, code: int) -> None:
+    path = tmp_path / "crash.rrd"
+    script = _CRASH_SCRIPT.format(tests=str(Path(__file__).parent), how=how, path=str(path))
+    out = subprocess.run([sys.executable, "-c", script], check=False, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == code, out.stderr
+    assert read_rows(path)["/plots/backlog"] == 2 + 1
+    # An uncaught exception still closes the file at exit (footer written); a hard kill
+    # leaves a file without footer that the viewer and the SDK read by scanning.
+    verify(path, footer=how.startswith("raise"))
+
+
+def test_invalid_arguments_are_rejected(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="pose_hz"):
+        R.Recorder(tmp_path / "x.rrd", pose_hz=0)
+    with pytest.raises(ValueError, match="bl_max"):
+        R.Recorder(tmp_path / "y.rrd", bl_max=31)

@@ -1,0 +1,682 @@
+"""Abstract episodes: the spec-level game played directly, thousands of episodes per second.
+
+The environment picks its next inputs uniformly at random (one seeded
+``numpy.random.Generator`` per episode) among those its assumptions (ENV_TRANS) allow from the
+current state; the system is a controller (a synthesized strategy or the naive one) answering
+each input with its outputs; the :class:`~hri_sim.monitors.Monitor` checks every step.
+
+Speed comes from caching, since the game is finite:
+
+* States (full valuations) are interned to integer ids once.
+* The legal next inputs of a state are enumerated once, by a backtracking search over the
+  primed inputs that checks each ENV_TRANS clause as soon as the variables it reads are set
+  (variables ordered greedily, most constrained first), and cached per state.
+* A *node* is a pair (controller memory, state); for every node and every legal environment
+  choice the controller's answer and the monitor's verdict on that edge are computed once.
+  After warm-up an episode step is a random index and two list look-ups.
+
+Controllers are *pure* here: :class:`PureController` maps ``(memory, state, inputs)`` to
+``(outputs, memory)`` with hashable memory (the naive controller has none; a synthesized
+strategy's memory is its goal index or its explicit-strategy node). :func:`as_pure` adapts
+the objects the project has.
+
+Fault injection (:class:`Faults`) makes the environment, with some probability per step, pick
+an input that satisfies every assumption except one chosen clause, which it breaks (people who
+block for two steps: Φd2; who step into the robot's target cell: Φd1; a second failed drop-off:
+Φd4; a worker faster than assumed: Φd6/Φd7). The monitor reports those as assumption
+violations; a strategy that refuses an illegal input ends the episode cleanly.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key
+from synthesis.spec import Spec, Variable, variables_of
+
+__all__ = [
+    "AbstractEpisode",
+    "AbstractGame",
+    "ControllerError",
+    "Faults",
+    "MemorylessController",
+    "PureController",
+    "as_pure",
+    "run_abstract_episode",
+]
+
+StateTuple = tuple[Any, ...]
+_MAX_RECORDS = 10
+
+
+class ControllerError(RuntimeError):
+    """The controller has no answer (e.g. a strategy refusing an input outside its assumptions)."""
+
+
+# --------------------------------------------------------------------------- controllers
+
+
+@runtime_checkable
+class PureController(Protocol):
+    """A deterministic controller with explicit, hashable memory."""
+
+    def start(self, inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """Outputs for the initial inputs, and the memory after them.
+
+        Raises:
+            ControllerError: No initial outputs for these inputs.
+        """
+        ...
+
+    def react(self, memory: Hashable, state: Mapping[str, Any],
+              inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """Outputs for the next inputs seen from `state`, and the next memory.
+
+        Raises:
+            ControllerError: No answer (inputs outside the controller's assumptions).
+        """
+        ...
+
+
+@dataclass(frozen=True)
+class MemorylessController:
+    """Adapts a function ``inputs -> outputs`` (memory ``None``)."""
+
+    decide: Callable[[Mapping[str, Any]], dict[str, Any]]
+
+    def start(self, inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """See :class:`PureController`."""
+        return self.decide(inputs), None
+
+    def react(self, memory: Hashable, state: Mapping[str, Any],
+              inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """See :class:`PureController`."""
+        del memory, state  # Unused: memoryless.
+        return self.decide(inputs), None
+
+
+@dataclass
+class _StatefulReplay:
+    """Adapts a stateful ``initial``/``move`` controller whose memory can be read and set.
+
+    The controller must expose ``snapshot() -> Hashable`` and ``restore(memory)``; each call
+    restores the memory, calls ``move`` and snapshots the result, so the answers can be
+    cached like those of a pure controller.
+    """
+
+    inner: Any
+
+    def start(self, inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        self.inner.reset()
+        try:
+            out = dict(self.inner.initial(dict(inputs)))
+        except Exception as e:  # the strategy's own refusal (e.g. AssumptionViolation)
+            raise ControllerError(f"{type(e).__name__}: {e}") from e
+        return out, self.inner.snapshot()
+
+    def react(self, memory: Hashable, state: Mapping[str, Any],
+              inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        self.inner.restore(memory)
+        try:
+            out = dict(self.inner.move(dict(inputs)))
+        except Exception as e:  # the strategy's own refusal (e.g. AssumptionViolation)
+            raise ControllerError(f"{type(e).__name__}: {e}") from e
+        return out, self.inner.snapshot()
+
+
+def as_pure(controller: Any) -> PureController:
+    """Adapts a controller to :class:`PureController`.
+
+    Accepted: a :class:`PureController`; an object with ``pure()`` returning one (the
+    synthesized strategy adapter, the naive controller); an object with
+    ``snapshot``/``restore`` plus ``initial``/``move``; a plain callable ``inputs -> outputs``.
+
+    Raises:
+        TypeError: The object fits none of these.
+    """
+    if isinstance(controller, PureController):
+        return controller
+    if hasattr(controller, "pure"):
+        return controller.pure()
+    if all(hasattr(controller, a) for a in ("snapshot", "restore", "initial", "move")):
+        return _StatefulReplay(controller)
+    if callable(controller):
+        return MemorylessController(controller)
+    raise TypeError(f"cannot use {type(controller).__name__} as an abstract-game controller: "
+                    "it needs start/react, pure(), snapshot/restore, or to be callable")
+
+
+# --------------------------------------------------------------------------- faults
+
+
+@dataclass(frozen=True)
+class Faults:
+    """Fault injection for abstract episodes.
+
+    Attributes:
+        probability: Chance per step that the environment tries to break an assumption.
+        clauses: Which ENV_TRANS clauses it may break: substrings matched against each
+            clause's label and text (e.g. ``("Φd1", "Φd2")``); empty means any clause.
+    """
+
+    probability: float = 0.05
+    clauses: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.probability <= 1.0:
+            raise ValueError(f"fault probability must be in [0, 1], got {self.probability}")
+
+    def select(self, clauses: Sequence[CompiledClause]) -> tuple[int, ...]:
+        """Indices of the clauses these faults target."""
+        if not self.clauses:
+            return tuple(range(len(clauses)))
+        return tuple(i for i, c in enumerate(clauses)
+                     if any(p in c.clause.label or p in c.formula for p in self.clauses))
+
+
+# --------------------------------------------------------------------------- enumeration
+
+
+@dataclass(frozen=True)
+class _Check:
+    index: int
+    fn: Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
+
+
+def _search_order(variables: Sequence[Variable],
+                  reads: Sequence[frozenset[str]]) -> list[Variable]:
+    """Greedy variable order: next the one that completes the most clauses per value."""
+    left = list(variables)
+    done: set[str] = set()
+    order: list[Variable] = []
+    while left:
+        def score(v: Variable) -> tuple[float, int]:
+            have = done | {v.name}
+            completed = sum(1 for r in reads if r and v.name in r and r <= have)
+            return (completed / v.size, -v.size)
+
+        best = max(left, key=score)
+        order.append(best)
+        done.add(best.name)
+        left.remove(best)
+    return order
+
+
+class _Enumerator:
+    """Backtracking enumeration of the assignments to some variables allowed by clauses.
+
+    Each clause is checked right after the last variable it reads is assigned; a clause can
+    be required to hold or (for fault injection) to fail.
+    """
+
+    def __init__(self, variables: Sequence[Variable], clauses: Sequence[CompiledClause],
+                 primed: bool) -> None:
+        self.primed = primed
+        self.variables = tuple(variables)
+        names = {v.name for v in variables}
+        self.reads = [frozenset(n for n, p in c.reads if p == primed and n in names)
+                      for c in clauses]
+        self.order = _search_order(self.variables, self.reads)
+        self.clauses = tuple(clauses)
+        position = {v.name: k for k, v in enumerate(self.order)}
+        self.depth_of = [max((position[n] for n in r), default=-1) for r in self.reads]
+        self.values = [tuple(v.values()) for v in self.order]
+        self.names = [v.name for v in self.order]
+        self.out_index = [self.names.index(v.name) for v in self.variables]
+
+    def _plan(self, negate: int | None) -> tuple[list[_Check], list[list[_Check]]]:
+        before: list[_Check] = []
+        at: list[list[_Check]] = [[] for _ in self.order]
+        for i, c in enumerate(self.clauses):
+            fn = c.check
+            if i == negate:
+                fn = _negated(fn)
+            chk = _Check(i, fn)
+            (before if self.depth_of[i] < 0 else at[self.depth_of[i]]).append(chk)
+        return before, at
+
+    def solutions(self, fixed: Mapping[str, Any], negate: int | None = None
+                  ) -> list[StateTuple]:
+        """All assignments (tuples in the given variable order) satisfying the clauses.
+
+        Args:
+            fixed: Values of the other side (the current state when enumerating primed inputs;
+                unused otherwise).
+            negate: Index of a clause that must be *false* instead of true.
+        """
+        before, at = self._plan(negate)
+        assign: dict[str, Any] = {}
+        cur, nxt = (fixed, assign) if self.primed else (assign, fixed)
+        if any(not chk.fn(cur, nxt) for chk in before):
+            return []
+        out: list[StateTuple] = []
+        depth_count = len(self.order)
+
+        def rec(d: int) -> None:
+            if d == depth_count:
+                row = tuple(assign[n] for n in self.names)
+                out.append(tuple(row[k] for k in self.out_index))
+                return
+            name, checks = self.names[d], at[d]
+            for value in self.values[d]:
+                assign[name] = value
+                if all(chk.fn(cur, nxt) for chk in checks):
+                    rec(d + 1)
+            del assign[name]
+
+        if depth_count:
+            rec(0)
+        else:
+            out.append(())
+        return out
+
+
+def _negated(fn: Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
+             ) -> Callable[[Mapping[str, Any], Mapping[str, Any]], bool]:
+    return lambda c, n: not fn(c, n)
+
+
+# --------------------------------------------------------------------------- the game
+
+
+@dataclass
+class _Node:
+    """A (controller memory, state) pair with its lazily computed outgoing edges."""
+
+    memory: Hashable
+    sid: int
+    moves: list[StateTuple]
+    edges: list[tuple[int, tuple[int, ...], int] | None]
+
+
+class AbstractGame:
+    """The spec's game with cached environment moves, controller answers and edge verdicts.
+
+    One instance serves one spec and one controller (the node cache depends on both). It is
+    not thread-safe; use one per process (the campaign does).
+
+    Args:
+        spec: The specification.
+        controller: Anything :func:`as_pure` accepts.
+        response_bound: K for the monitor's bounded-response checks (default: see
+            :func:`hri_sim.monitors.default_response_bound`).
+        track: Integer variable whose minimum and maximum each episode records (default
+            ``"BL"`` when the spec has it).
+    """
+
+    def __init__(self, spec: Spec, controller: Any, *, response_bound: int | None = None,
+                 track: str | None = None) -> None:
+        self.spec = spec
+        self.monitor = Monitor(spec, response_bound=response_bound)
+        self.controller = as_pure(controller)
+        self.input_vars = spec.env_vars
+        self.names = tuple(v.name for v in spec.variables)
+        self._n_in = len(spec.env_vars)
+        self._check_env_trans_reads()
+        self._trans = _Enumerator(spec.env_vars, self.monitor.env_safety, primed=True)
+        self._init_enum = _Enumerator(spec.env_vars, self.monitor.env_init, primed=False)
+        names = {v.name for v in spec.variables}
+        self.track = track if track is not None else ("BL" if "BL" in names else None)
+        if self.track is not None and self.track not in names:
+            raise ValueError(f"track: no variable {self.track!r} in the spec")
+        self._state_ids: dict[StateTuple, int] = {}
+        self._states: list[dict[str, Any]] = []
+        self._moves: dict[int, list[StateTuple]] = {}
+        self._fault_moves: dict[tuple[int, int], list[StateTuple]] = {}
+        self._node_ids: dict[tuple[Hashable, int], int] = {}
+        self.nodes: list[_Node] = []
+        self._track_of: list[int] = []
+        self._initial: list[tuple[int, tuple[int, ...], str]] | None = None
+        self.excluded_initial = 0
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"spec": self.spec, "controller": self.controller,
+                "response_bound": self.monitor.response_bound, "track": self.track}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(state["spec"], state["controller"],  # type: ignore[misc]
+                      response_bound=state["response_bound"], track=state["track"])
+
+    def _check_env_trans_reads(self) -> None:
+        outputs = set(self.spec.output_names)
+        for c in self.monitor.env_safety:
+            bad = sorted(n for n, p in c.reads if p and n in outputs)
+            if bad:
+                where = f"line {c.clause.line}" if c.clause.line else c.clause.label
+                raise ValueError(f"ENV_TRANS {where}: reads primed output(s) {', '.join(bad)}; "
+                                 "assumptions may only constrain the next inputs")
+
+    # ---- states
+
+    def state_id(self, values: StateTuple) -> int:
+        """The id of a full valuation (inputs then outputs, in declaration order)."""
+        sid = self._state_ids.get(values)
+        if sid is None:
+            sid = len(self._states)
+            self._state_ids[values] = sid
+            d = dict(zip(self.names, values, strict=True))
+            self._states.append(d)
+        return sid
+
+    def state(self, sid: int) -> dict[str, Any]:
+        """The valuation of state `sid` (do not modify)."""
+        return self._states[sid]
+
+    @property
+    def n_states(self) -> int:
+        """Number of distinct states seen so far."""
+        return len(self._states)
+
+    def legal_inputs(self, sid: int) -> list[StateTuple]:
+        """The next inputs ENV_TRANS allows from state `sid` (cached)."""
+        moves = self._moves.get(sid)
+        if moves is None:
+            moves = self._trans.solutions(self._states[sid])
+            self._moves[sid] = moves
+        return moves
+
+    def fault_inputs(self, sid: int, clause: int) -> list[StateTuple]:
+        """Next inputs breaking ENV_TRANS clause `clause` and keeping all the others."""
+        key = (sid, clause)
+        moves = self._fault_moves.get(key)
+        if moves is None:
+            moves = self._trans.solutions(self._states[sid], negate=clause)
+            self._fault_moves[key] = moves
+        return moves
+
+    # ---- nodes
+
+    def _node(self, memory: Hashable, sid: int) -> int:
+        key = (memory, sid)
+        nid = self._node_ids.get(key)
+        if nid is None:
+            nid = len(self.nodes)
+            moves = self.legal_inputs(sid)
+            self.nodes.append(_Node(memory, sid, moves, [None] * len(moves)))
+            self._node_ids[key] = nid
+            value = self._states[sid][self.track] if self.track else 0
+            self._track_of.append(int(value))
+        return nid
+
+    def _successor(self, nid: int, inputs: StateTuple) -> tuple[int, TransitionInfo]:
+        """Controller answer and monitor verdict for `inputs` at node `nid` (uncached)."""
+        node = self.nodes[nid]
+        cur = self._states[node.sid]
+        in_map = dict(zip(self.names[: self._n_in], inputs, strict=True))
+        outputs, memory = self.controller.react(node.memory, cur, in_map)
+        values = inputs + tuple(outputs[n] for n in self.names[self._n_in:])
+        sid = self.state_id(values)
+        verdict = self.monitor.check_transition(cur, self._states[sid])
+        nxt = self._node(memory, sid)
+        return nxt, (nxt, verdict.sys_failed, verdict.goals)
+
+    def edge(self, nid: int, choice: int) -> TransitionInfo:
+        """The cached edge for legal choice `choice` at node `nid`."""
+        node = self.nodes[nid]
+        info = node.edges[choice]
+        if info is None:
+            _, info = self._successor(nid, node.moves[choice])
+            node.edges[choice] = info
+        return info
+
+    def initial_nodes(self) -> list[tuple[int, tuple[int, ...], str]]:
+        """Start candidates: (node, failed SYS_INIT clauses, "") for every ENV_INIT input.
+
+        Inputs the controller refuses (a strategy only starts from winning states) are left
+        out and counted in :attr:`excluded_initial`.
+
+        Raises:
+            ControllerError: The controller refuses every initial input.
+        """
+        if self._initial is None:
+            out = []
+            for inputs in self._init_enum.solutions({}):
+                in_map = dict(zip(self.names[: self._n_in], inputs, strict=True))
+                try:
+                    outputs, memory = self.controller.start(in_map)
+                except ControllerError:
+                    self.excluded_initial += 1
+                    continue
+                values = inputs + tuple(outputs[n] for n in self.names[self._n_in:])
+                sid = self.state_id(values)
+                _, sys_failed = self.monitor.init_failures(self._states[sid])
+                out.append((self._node(memory, sid), sys_failed, ""))
+            if not out:
+                raise ControllerError("the controller accepts none of the initial inputs "
+                                      f"allowed by ENV_INIT ({self.excluded_initial} tried)")
+            self._initial = out
+        return self._initial
+
+
+TransitionInfo = tuple[int, tuple[int, ...], int]
+"""A cached edge: (next node, failed SYS_TRANS clause indices, goal bit mask)."""
+
+
+# --------------------------------------------------------------------------- episodes
+
+
+@dataclass(frozen=True)
+class AbstractEpisode:
+    """Summary of one abstract episode (picklable, comparable).
+
+    Attributes:
+        seed: The episode's seed.
+        steps: Transitions played.
+        end: ``"completed"``, ``"environment deadlock"`` (no legal input: the system wins) or
+            ``"controller stopped: ..."`` (e.g. a strategy refusing an injected fault).
+        guarantee_violations: Number of guarantee violations.
+        assumption_violations: Number of assumption violations (injected faults).
+        by_clause: ``(clause key, count)`` pairs, sorted by key.
+        records: The first violations, in order (at most 10 of each kind).
+        goal_hits: Transitions on which SYS_LIVENESS goal 0 held (deliveries completed, for
+            the work game).
+        max_goal_gap: The longest run of steps without goal 0.
+        track_min: Minimum of the tracked variable (BL) over the episode (None if untracked).
+        track_max: Its maximum.
+        excluded_initial: ENV_INIT inputs the controller refused (not sampled).
+    """
+
+    seed: int
+    steps: int
+    end: str
+    guarantee_violations: int
+    assumption_violations: int
+    by_clause: tuple[tuple[str, int], ...]
+    records: tuple[Violation, ...]
+    goal_hits: int
+    max_goal_gap: int
+    track_min: int | None
+    track_max: int | None
+    excluded_initial: int = 0
+
+    def first_guarantee_violation(self) -> Violation | None:
+        """The first guarantee violation, if any."""
+        return next((v for v in self.records if v.kind == "guarantee"), None)
+
+
+@dataclass
+class _Tally:
+    """Mutable per-episode accumulator (kept out of the hot loop where possible)."""
+
+    game: AbstractGame
+    guarantee: int = 0
+    assumption: int = 0
+    by_clause: dict[str, int] = field(default_factory=dict)
+    records: list[Violation] = field(default_factory=list)
+    broken: bool = False
+
+    def add(self, v: Violation) -> None:
+        key = clause_key(v)
+        self.by_clause[key] = self.by_clause.get(key, 0) + 1
+        if v.kind == "guarantee":
+            self.guarantee += 1
+        else:
+            self.assumption += 1
+        if sum(1 for r in self.records if r.kind == v.kind) < _MAX_RECORDS:
+            self.records.append(v)
+
+    def sys_failures(self, failed: tuple[int, ...], a: int, b: int, step: int) -> None:
+        mon = self.game.monitor
+        cur, nxt = self.game.state(self.game.nodes[a].sid), self.game.state(self.game.nodes[b].sid)
+        for i in failed:
+            self.add(mon.sys_safety[i].violation(cur, nxt, step, float(step), self.broken))
+
+    def overdue(self, a: int, b: int, step: int) -> None:
+        mon = self.game.monitor
+        cur, nxt = self.game.state(self.game.nodes[a].sid), self.game.state(self.game.nodes[b].sid)
+        self.add(mon.response_violation(mon.sys_prog[0], 0, cur, nxt, step, float(step),
+                                        self.broken))
+
+
+def _fault_step(game: AbstractGame, nid: int, targets: tuple[int, ...], pick: float,
+                pick_move: float, tally: _Tally, step: int) -> TransitionInfo | None:
+    """Tries to break one of `targets` at node `nid`; None when no such input exists.
+
+    Raises:
+        ControllerError: The controller refuses the faulty input.
+    """
+    node = game.nodes[nid]
+    start = int(pick * len(targets))
+    for k in range(len(targets)):
+        moves = game.fault_inputs(node.sid, targets[(start + k) % len(targets)])
+        if not moves:
+            continue
+        inputs = moves[int(pick_move * len(moves))]
+        cur = game.state(node.sid)
+        nxt_inputs = {**cur, **dict(zip(game.names, inputs, strict=False))}
+        for i in game.monitor.check_transition(cur, nxt_inputs).env_failed:
+            tally.add(game.monitor.env_safety[i].violation(cur, nxt_inputs, step, float(step),
+                                                           False))
+        tally.broken = True
+        _, info = game._successor(nid, inputs)
+        return info
+    return None
+
+
+def run_abstract_episode(spec_or_game: Spec | AbstractGame, strategy: Any = None, seed: int = 0,
+                         steps: int = 200, *, faults: Faults | None = None) -> AbstractEpisode:
+    """Plays one abstract episode.
+
+    Args:
+        spec_or_game: An :class:`AbstractGame` (reused across episodes: its caches make the
+            episodes fast) or a :class:`Spec` (a game is built and cached per spec and
+            controller object in this process).
+        strategy: The controller (anything :func:`as_pure` accepts); ignored when a game is
+            given.
+        seed: Seed of the episode's ``numpy.random.Generator``.
+        steps: Number of transitions to play.
+        faults: Optional fault injection.
+
+    Returns:
+        The episode summary. The same (game, seed, steps, faults) give the same summary.
+    """
+    game = _game_for(spec_or_game, strategy)
+    if steps < 0:
+        raise ValueError(f"steps must be >= 0, got {steps}")
+    rng = np.random.default_rng(seed)
+    initial = game.initial_nodes()
+    nid, init_failed, _ = initial[int(rng.integers(len(initial)))]
+    u = rng.random(steps).tolist()
+    targets: tuple[int, ...] = ()
+    if faults is not None and faults.probability > 0:
+        targets = faults.select(game.monitor.env_safety)
+        fu = rng.random(steps).tolist()
+        fpick = rng.random(steps).tolist()
+        fmove = rng.random(steps).tolist()
+    tally = _Tally(game)
+    init_state = game.state(game.nodes[nid].sid)
+    for i in init_failed:
+        tally.add(game.monitor.sys_init[i].violation(init_state, {}, 0, 0.0, False))
+    bound = int(game.monitor.response_bound or 1)
+    has_goal = bool(game.monitor.sys_prog)
+    track = game._track_of
+    lo = hi = track[nid]
+    since = gap = hits = 0
+    end = "completed"
+    played = 0
+    nodes = game.nodes
+    for k in range(steps):
+        node = nodes[nid]
+        info = None
+        if targets and fu[k] < faults.probability:  # type: ignore[union-attr]
+            try:
+                info = _fault_step(game, nid, targets, fpick[k], fmove[k], tally, k + 1)
+            except ControllerError as e:
+                end = f"controller stopped: {e}"
+                break
+        if info is None:
+            n = len(node.edges)
+            if n == 0:
+                end = "environment deadlock"
+                break
+            choice = int(u[k] * n)
+            info = node.edges[choice]
+            if info is None:
+                try:
+                    info = game.edge(nid, choice)
+                except ControllerError as e:
+                    end = f"controller stopped: {e}"
+                    break
+        nxt, sys_failed, goals = info
+        played = k + 1
+        if sys_failed:
+            tally.sys_failures(sys_failed, nid, nxt, played)
+        if has_goal:
+            if goals & 1:
+                hits += 1
+                since = 0
+            else:
+                since += 1
+                if since > gap:
+                    gap = since
+                if since >= bound:
+                    tally.overdue(nid, nxt, played)
+                    since = 0
+        v = track[nxt]
+        if v < lo:
+            lo = v
+        elif v > hi:
+            hi = v
+        nid = nxt
+    tracked = game.track is not None
+    return AbstractEpisode(
+        seed=seed, steps=played, end=end, guarantee_violations=tally.guarantee,
+        assumption_violations=tally.assumption,
+        by_clause=tuple(sorted(tally.by_clause.items())), records=tuple(tally.records),
+        goal_hits=hits, max_goal_gap=gap, track_min=lo if tracked else None,
+        track_max=hi if tracked else None, excluded_initial=game.excluded_initial)
+
+
+_GAMES: dict[tuple[int, int], tuple[Spec, Any, AbstractGame]] = {}
+
+
+def _game_for(spec_or_game: Spec | AbstractGame, strategy: Any) -> AbstractGame:
+    if isinstance(spec_or_game, AbstractGame):
+        return spec_or_game
+    if strategy is None:
+        raise ValueError("run_abstract_episode: a Spec needs a controller (strategy=...)")
+    key = (id(spec_or_game), id(strategy))
+    hit = _GAMES.get(key)
+    if hit is None or hit[0] is not spec_or_game or hit[1] is not strategy:
+        hit = (spec_or_game, strategy, AbstractGame(spec_or_game, strategy))
+        _GAMES[key] = hit
+    return hit[2]
+
+
+def iter_legal_inputs(game: AbstractGame, state: Mapping[str, Any]) -> Iterator[dict[str, Any]]:
+    """The legal next inputs from a full valuation, as dicts (for tests and tools)."""
+    values = tuple(state[n] for n in game.names)
+    for inputs in game.legal_inputs(game.state_id(values)):
+        yield dict(zip(game.names[: len(inputs)], inputs, strict=True))
+
+
+def reads_primed_inputs(spec: Spec) -> set[str]:
+    """Names of the inputs that ENV_TRANS reads primed (diagnostics)."""
+    out: set[str] = set()
+    for c in spec.env_safety:
+        out |= {n for n, p in variables_of(c.expr) if p}
+    return out & set(spec.input_names)

@@ -8,13 +8,17 @@ from pathlib import Path
 import pytest
 
 from hri_sim.task_spec import (
+    Analysis,
     ParamsError,
     WorkCellParams,
+    analyze,
     format_expr,
     generate,
     parse_backlog_range,
+    realizable_initial_backlogs,
+    spec_text,
 )
-from synthesis.spec import SECTIONS, SLUGS_HEADER, Spec, evaluate
+from synthesis.spec import SECTIONS, SLUGS_HEADER, Spec, evaluate, variables_of
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
@@ -183,3 +187,98 @@ def test_generalized_semantics_by_evaluation() -> None:
 def test_clause_text_is_the_formatted_expr() -> None:
     spec = generate(PAPER_9_26)
     assert all(c.text == format_expr(c.expr) for s in SECTIONS for c in spec.section(s))
+
+
+# ---------------------------------------------------------------------- against the reference
+
+
+def test_parsed_reference_equals_generated_ast() -> None:
+    from synthesis.parser import parse_file
+
+    ref = parse_file(_reference_path())
+    spec = generate(PAPER_9_26)
+    assert ref.variables == spec.variables
+    for section in SECTIONS:
+        assert [c.expr for c in ref.section(section)] == [c.expr for c in spec.section(section)]
+
+
+def test_reference_and_generated_agree_by_evaluation_on_random_states() -> None:
+    """Clause by clause, on random current/next valuations (independent of AST equality)."""
+    from synthesis.parser import parse_file
+
+    ref = parse_file(_reference_path())
+    spec = generate(PAPER_9_26)
+    rng = random.Random(4)
+    for _ in range(400):
+        cur, nxt = _state(rng, spec), _state(rng, spec)
+        for section in SECTIONS:
+            for a, b in zip(ref.section(section), spec.section(section), strict=True):
+                assert evaluate(a.expr, cur, nxt) == evaluate(b.expr, cur, nxt), b.label
+
+
+def test_spec_text_round_trips_with_labels() -> None:
+    from synthesis.parser import parse_structured
+
+    for p in (PAPER_9_26, WorkCellParams(positions=5, dropoff_tries=3, obstacles_at_start=False)):
+        text = spec_text(p)
+        assert "# Φd1 [paper]: RS'=1 -> !O1'" in text
+        back = parse_structured(text)
+        spec = generate(p)
+        for section in SECTIONS:
+            exprs = [c.expr for c in spec.section(section)]
+            assert [c.expr for c in back.section(section)] == exprs
+            assert [c.label for c in back.section(section)] == [
+                c.label for c in spec.section(section)
+            ]
+
+
+# ---------------------------------------------------------------------- analysis (solver)
+
+
+@pytest.fixture(scope="module")
+def paper_analysis() -> Analysis:
+    return analyze(WorkCellParams.paper(), explain=False)
+
+
+def test_paper_realizable_range_by_the_solver(paper_analysis: Analysis) -> None:
+    a = paper_analysis
+    assert a.realizable == tuple(range(9, 27))
+    assert a.range_text() == "9..26 units = 30.0 % .. 86.7 %"
+    assert a.percent == pytest.approx((30.0, 86.6667), abs=1e-3)
+    assert (a.winning_states, a.legal_states) == (30_180, 47_616)
+    assert a.bdd_bits == 16 and a.bdd_nodes > 0 and a.seconds > 0
+
+
+def _free_bl(spec: Spec) -> Spec:
+    keep = tuple(c for c in spec.env_init if ("BL", False) not in variables_of(c.expr))
+    assert len(keep) == len(spec.env_init) - 1
+    return spec.replace(env_init=keep)
+
+
+def test_reference_file_gives_the_same_answers_by_the_solver(paper_analysis: Analysis) -> None:
+    from synthesis.fixpoint import realizable, solve
+    from synthesis.game import compile_spec
+    from synthesis.parser import parse_file
+
+    ref = parse_file(_reference_path())
+    assert realizable(solve(compile_spec(ref)))
+    game = compile_spec(_free_bl(ref))
+    win = solve(game).winning
+    assert game.count_states(win & game.legal) == paper_analysis.winning_states
+    assert realizable_initial_backlogs(game, win, 30) == paper_analysis.realizable
+
+
+@pytest.mark.parametrize("k", [8, 9, 26, 27])
+def test_projection_agrees_with_solving_one_value(k: int, paper_analysis: Analysis) -> None:
+    """The one-region projection and a solve with ENV_INIT BL = k give the same verdict."""
+    from synthesis.fixpoint import realizable, solve
+    from synthesis.game import compile_spec
+
+    spec = generate(WorkCellParams.paper().replace(initial_backlog=(k, k)))
+    assert realizable(solve(compile_spec(spec))) == (k in paper_analysis.realizable)
+
+
+def test_variant_without_initial_obstacles_widens_the_range() -> None:
+    """Reference README, variant D: no obstacle at t=0 gives 7..26."""
+    a = analyze(WorkCellParams(obstacles_at_start=False), explain=False)
+    assert a.realizable == tuple(range(7, 27))

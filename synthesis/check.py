@@ -1,0 +1,656 @@
+"""Independent explicit-state verifier of explicit GR(1) strategies (no BDD or fixpoint code).
+
+A strategy is a finite Mealy machine: nodes carrying a full valuation of the spec's variables,
+successor lists and a set of initial nodes. It is checked against the spec by explicit
+evaluation of the formulas (compiled to Python functions), never by the symbolic solver:
+
+1. *initial coverage*: every input valuation satisfying ENV_INIT (default semantics) has an
+   initial node with those inputs, and every initial node whose inputs satisfy ENV_INIT satisfies
+   SYS_INIT. With robotics semantics every state satisfying ENV_INIT and SYS_INIT must be an
+   initial node;
+2. *safety*: every reachable edge along which ENV_TRANS holds satisfies SYS_TRANS;
+3. *completeness*: every reachable node has, for every next input that ENV_TRANS allows, a
+   successor with exactly those inputs;
+4. *liveness*: no reachable cycle of legal edges visits an edge satisfying every ENV_LIVENESS line
+   while never satisfying some SYS_LIVENESS line (per goal, an SCC analysis of the graph with that
+   goal's edges removed).
+
+The machine is read universally: every path it allows must be winning. Range constraints of
+integer variables whose range size is not a power of two belong to the owner's INIT and TRANS
+sections (values outside the range break them), as in Slugs.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from synthesis.spec import (
+    Add,
+    BinOp,
+    BoolConst,
+    Clause,
+    Compare,
+    Expr,
+    IntConst,
+    Not,
+    Spec,
+    Var,
+    Variable,
+    variables_of,
+)
+
+__all__ = [
+    "Machine",
+    "StrategyFormatError",
+    "VerifyResult",
+    "compile_clauses",
+    "Enumerator",
+    "legal_assignments",
+    "load_machine",
+    "slugs_bit_names",
+    "verify",
+]
+
+Value = int | bool
+State = dict[str, Value]
+ClauseCheck = Callable[[Mapping[str, Value], Mapping[str, Value] | None], int]
+"""A compiled conjunction: returns the index of the first failing clause, or -1."""
+
+_MAX_DEPTH = 40
+
+
+class StrategyFormatError(ValueError):
+    """The strategy file cannot be read as a strategy for the spec."""
+
+
+@dataclass(frozen=True)
+class VerifyResult:
+    """Outcome of :func:`verify`.
+
+    Attributes:
+        ok: True when the strategy satisfies the spec.
+        reason: Human-readable explanation of the first problem found ("" when ok).
+        node: Id of the node where the problem shows (None when not node-specific).
+        clause: The spec line concerned (None when not clause-specific).
+    """
+
+    ok: bool
+    reason: str = ""
+    node: int | None = None
+    clause: Clause | None = None
+
+
+# --------------------------------------------------------------------------- formula compiler
+
+
+class _Emitter:
+    """Turns expression DAGs into Python source, sharing repeated subterms as temporaries."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self._names: dict[int, str] = {}
+        self._count = 0
+
+    def _temp(self, code: str) -> str:
+        name = f"t{self._count}"
+        self._count += 1
+        self.lines.append(f"    {name} = {code}")
+        return name
+
+    def expr(self, root: Expr) -> str:
+        """Returns Python source for `root` (iterative post-order, DAG-aware)."""
+        refs: dict[int, int] = {}
+        stack = [root]
+        while stack:
+            n = stack.pop()
+            refs[id(n)] = refs.get(id(n), 0) + 1
+            if refs[id(n)] == 1:
+                stack.extend(_kids(n))
+        code: dict[int, tuple[str, int]] = {}
+        work: list[tuple[Expr, bool]] = [(root, False)]
+        while work:
+            n, done = work.pop()
+            k = id(n)
+            if k in code:
+                continue
+            if not done:
+                work.append((n, True))
+                work.extend((c, False) for c in _kids(n) if id(c) not in code)
+                continue
+            src, depth = self._node(n, code)
+            if k in self._names:
+                src, depth = self._names[k], 0
+            elif depth > _MAX_DEPTH or (refs[k] > 1 and depth > 0):
+                src = self._temp(src)
+                self._names[k] = src
+                depth = 0
+            code[k] = (src, depth)
+        return code[id(root)][0]
+
+    @staticmethod
+    def _node(n: Expr, code: dict[int, tuple[str, int]]) -> tuple[str, int]:
+        if isinstance(n, BoolConst):
+            return ("True" if n.value else "False"), 0
+        if isinstance(n, IntConst):
+            return str(n.value), 0
+        if isinstance(n, Var):
+            return f"{'n' if n.primed else 'c'}[{n.name!r}]", 0
+        if isinstance(n, Not):
+            a, d = code[id(n.arg)]
+            return f"(not {a})", d + 1
+        a, da = code[id(n.left)]
+        b, db = code[id(n.right)]
+        d = max(da, db) + 1
+        if isinstance(n, Add):
+            return f"({a} + {b})", d
+        if isinstance(n, Compare):
+            op = "==" if n.op == "=" else n.op
+            return f"({a} {op} {b})", d
+        op = {"&": "and", "|": "or", "->": "->", "<->": "==", "^": "!="}[n.op]
+        if op == "->":
+            return f"((not {a}) or {b})", d
+        if op in ("==", "!="):
+            return f"(bool({a}) {op} bool({b}))", d
+        return f"({a} {op} {b})", d
+
+
+def _kids(n: Expr) -> tuple[Expr, ...]:
+    if isinstance(n, Not):
+        return (n.arg,)
+    if isinstance(n, BinOp | Compare | Add):
+        return (n.left, n.right)
+    return ()
+
+
+def compile_clauses(exprs: Sequence[Expr]) -> ClauseCheck:
+    """Compiles a conjunction to one fast function.
+
+    Args:
+        exprs: The conjuncts, in order.
+
+    Returns:
+        ``f(cur, nxt)`` giving the index of the first conjunct that is false, or -1 when all
+        hold. ``cur`` holds unprimed values, ``nxt`` primed ones (may be None when unused).
+    """
+    em = _Emitter()
+    body: list[str] = []
+    for i, e in enumerate(exprs):
+        em.lines = []
+        src = em.expr(e)
+        body.extend(em.lines)
+        body.append(f"    if not {src}: return {i}")
+    source = "def _f(c, n):\n" + "\n".join(body) + ("\n" if body else "") + "    return -1\n"
+    scope: dict[str, Any] = {}
+    exec(compile(source, "<spec>", "exec"), scope)  # noqa: S102 - generated from our own AST
+    return scope["_f"]
+
+
+# --------------------------------------------------------------------------- spec tables
+
+
+def _needs_range(v: Variable) -> bool:
+    return not v.is_bool and (v.size & (v.size - 1)) != 0
+
+
+def _range_clause(v: Variable, primed: bool) -> Clause:
+    ref = Var(v.name, primed)
+    expr = BinOp("&", Compare("<=", IntConst(v.lo), ref), Compare("<=", ref, IntConst(v.hi)))
+    mark = "'" if primed else ""
+    return Clause(expr, 0, f"range of {v.name}", f"{v.lo} <= {v.name}{mark} <= {v.hi}")
+
+
+def _with_ranges(spec: Spec) -> dict[str, tuple[Clause, ...]]:
+    """The spec's sections with Slugs' range constraints appended to the owner's sections."""
+    env_r = [v for v in spec.env_vars if _needs_range(v)]
+    sys_r = [v for v in spec.sys_vars if _needs_range(v)]
+    return {
+        "env_init": (*spec.env_init, *(_range_clause(v, False) for v in env_r)),
+        "sys_init": (*spec.sys_init, *(_range_clause(v, False) for v in sys_r)),
+        "env_safety": (*spec.env_safety, *(_range_clause(v, True) for v in env_r)),
+        "sys_safety": (*spec.sys_safety, *(_range_clause(v, True) for v in sys_r)),
+        "env_prog": spec.env_prog or (Clause(BoolConst(True), 0, "no assumption", "TRUE"),),
+        "sys_prog": spec.sys_prog or (Clause(BoolConst(True), 0, "no goal", "TRUE"),),
+    }
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    """A spec's sections as compiled checks, with the clause lists they index into."""
+
+    clauses: dict[str, tuple[Clause, ...]]
+    checks: dict[str, ClauseCheck]
+    progs: dict[str, tuple[ClauseCheck, ...]]
+
+    @staticmethod
+    def of(spec: Spec) -> _Compiled:
+        clauses = _with_ranges(spec)
+        checks = {k: compile_clauses([c.expr for c in v]) for k, v in clauses.items()
+                  if k.endswith(("init", "safety"))}
+        progs = {k: tuple(compile_clauses([c.expr]) for c in clauses[k])
+                 for k in ("env_prog", "sys_prog")}
+        return _Compiled(clauses, checks, progs)
+
+
+class Enumerator:
+    """Enumerates the valuations of some variables that satisfy a set of clauses.
+
+    Backtracking search: each clause is checked as soon as all the variables it mentions (among
+    `variables`, primed or not as selected) have a value, so large products are pruned early.
+    The clauses are compiled once; :meth:`run` may be called for many fixed contexts.
+
+    Args:
+        variables: The variables to assign (values within their declared range).
+        clauses: Constraints over the fixed context and the assigned variables.
+        primed: True to assign next-state (primed) references, False for current ones.
+    """
+
+    def __init__(self, variables: Sequence[Variable], clauses: Sequence[Clause], *,
+                 primed: bool) -> None:
+        index = {v.name: i for i, v in enumerate(variables)}
+        levels: list[list[Expr]] = [[] for _ in range(len(variables) + 1)]
+        for c in clauses:
+            mentioned = [index[n] for n, p in variables_of(c.expr) if p == primed and n in index]
+            levels[(max(mentioned) + 1) if mentioned else 0].append(c.expr)
+        self._checks = [compile_clauses(lv) if lv else None for lv in levels]
+        self._vars = [(v.name, tuple(v.values())) for v in variables]
+        self._primed = primed
+
+    def run(self, cur: Mapping[str, Value]) -> Iterator[State]:
+        """Yields every satisfying valuation (dict name -> value), in lexicographic order.
+
+        Args:
+            cur: Values of the references that are not being assigned (the current state when
+                assigning primed variables).
+        """
+        assign: dict[str, Value] = {}
+        if self._primed:
+            c_view, n_view = cur, assign
+        else:
+            merged: dict[str, Value] = dict(cur)
+            c_view = n_view = merged
+            assign = merged
+        names = [n for n, _ in self._vars]
+        yield from self._rec(0, assign, c_view, n_view, names)
+
+    def _rec(self, k: int, assign: dict[str, Value], c_view: Mapping[str, Value],
+             n_view: Mapping[str, Value], names: list[str]) -> Iterator[State]:
+        chk = self._checks[k]
+        if chk is not None and chk(c_view, n_view) >= 0:
+            return
+        if k == len(self._vars):
+            yield {n: assign[n] for n in names}
+            return
+        name, values = self._vars[k]
+        for val in values:
+            assign[name] = val
+            yield from self._rec(k + 1, assign, c_view, n_view, names)
+        del assign[name]
+
+
+def legal_assignments(
+    variables: Sequence[Variable],
+    clauses: Sequence[Clause],
+    cur: Mapping[str, Value],
+    *,
+    primed: bool,
+) -> Iterator[State]:
+    """Enumerates the valuations of `variables` satisfying every clause (see :class:`Enumerator`).
+
+    Args:
+        variables: The variables to assign.
+        clauses: The constraints.
+        cur: Fixed values of the other references.
+        primed: True to assign primed references, False for current ones.
+
+    Yields:
+        Dicts name -> value of the assigned variables, in lexicographic value order.
+    """
+    yield from Enumerator(variables, clauses, primed=primed).run(cur)
+
+
+# --------------------------------------------------------------------------- strategy files
+
+
+@dataclass(frozen=True)
+class Machine:
+    """An explicit strategy read from a file.
+
+    Attributes:
+        states: Full valuation of every node (index = node id).
+        ranks: Goal index of every node.
+        succ: Successor ids of every node.
+        initial: Ids of the initial nodes.
+    """
+
+    states: tuple[State, ...]
+    ranks: tuple[int, ...]
+    succ: tuple[tuple[int, ...], ...]
+    initial: tuple[int, ...]
+
+
+def slugs_bit_names(v: Variable) -> list[str]:
+    """Slugs' bit names for a variable: ``x`` for a Boolean, ``x@0.lo.hi``, ``x@1``, ... else."""
+    if v.is_bool:
+        return [v.name]
+    width = max(0, (v.size - 1).bit_length())
+    return [f"{v.name}@0.{v.lo}.{v.hi}" if i == 0 else f"{v.name}@{i}" for i in range(width)]
+
+
+def _decoder(spec: Spec, names: Sequence[str]) -> Callable[[Sequence[int]], State]:
+    """Maps a slugs-json ``state`` bit vector back to variable values."""
+    pos = {n: i for i, n in enumerate(names)}
+    plan: list[tuple[str, bool, int, list[int]]] = []
+    for v in spec.variables:
+        bits = slugs_bit_names(v)
+        missing = [b for b in bits if b not in pos]
+        if missing:
+            raise StrategyFormatError(f"variable bit {missing[0]!r} missing from 'variables'")
+        plan.append((v.name, v.is_bool, v.lo, [pos[b] for b in bits]))
+
+    def decode(bits: Sequence[int]) -> State:
+        out: State = {}
+        for name, is_bool, lo, idx in plan:
+            if is_bool:
+                out[name] = bool(bits[idx[0]])
+            else:
+                out[name] = lo + sum(int(bool(bits[i])) << k for k, i in enumerate(idx))
+        return out
+
+    return decode
+
+
+def _node_table(data: Mapping[str, Any]) -> tuple[list[int], list[Mapping[str, Any]]]:
+    nodes = data.get("nodes")
+    if not isinstance(nodes, Mapping):
+        raise StrategyFormatError("no 'nodes' object")
+    try:
+        ids = sorted(int(k) for k in nodes)
+    except ValueError as exc:
+        raise StrategyFormatError(f"node ids must be integers ({exc})") from None
+    if ids != list(range(len(ids))):
+        raise StrategyFormatError("node ids must be 0..n-1")
+    return ids, [nodes[str(i)] for i in ids]
+
+
+def _check_value(v: Variable, x: Any, where: str) -> Value:
+    if v.is_bool:
+        if isinstance(x, bool) or x in (0, 1):
+            return bool(x)
+        raise StrategyFormatError(f"{where}: {v.name} must be Boolean, got {x!r}")
+    if isinstance(x, bool) or not isinstance(x, int):
+        raise StrategyFormatError(f"{where}: {v.name} must be an integer, got {x!r}")
+    return x
+
+
+def load_machine(spec: Spec, data: Mapping[str, Any]) -> Machine:
+    """Reads a strategy in our JSON format or Slugs' ``--explicitStrategy --jsonOutput`` one.
+
+    Args:
+        spec: The spec (gives variable types and Slugs bit names).
+        data: The parsed JSON document.
+
+    Returns:
+        The machine. Without an ``initial`` list (plain Slugs output), every node whose state
+        satisfies ENV_INIT and SYS_INIT counts as initial.
+
+    Raises:
+        StrategyFormatError: The document is not a strategy for this spec.
+    """
+    if not isinstance(data, Mapping):
+        raise StrategyFormatError("the strategy must be a JSON object")
+    ids, raw = _node_table(data)
+    variables = data.get("variables")
+    slugs = isinstance(variables, list) and all(isinstance(x, str) for x in variables)
+    decode = _decoder(spec, variables) if slugs else None
+    states: list[State] = []
+    ranks: list[int] = []
+    succ: list[tuple[int, ...]] = []
+    for i, node in zip(ids, raw, strict=True):
+        where = f"node {i}"
+        if not isinstance(node, Mapping):
+            raise StrategyFormatError(f"{where}: not an object")
+        st = node.get("state")
+        if decode is not None:
+            if not isinstance(st, list) or len(st) != len(variables):
+                raise StrategyFormatError(f"{where}: 'state' must list {len(variables)} bits")
+            states.append(decode(st))
+        else:
+            if not isinstance(st, Mapping):
+                raise StrategyFormatError(f"{where}: 'state' must map variable names to values")
+            try:
+                states.append({v.name: _check_value(v, st[v.name], where)
+                               for v in spec.variables})
+            except KeyError as exc:
+                raise StrategyFormatError(f"{where}: no value for {exc.args[0]}") from None
+        rank = node.get("rank", 0)
+        trans = node.get("trans", [])
+        if not isinstance(rank, int) or not isinstance(trans, list):
+            raise StrategyFormatError(f"{where}: bad 'rank' or 'trans'")
+        if any(not isinstance(t, int) or not 0 <= t < len(ids) for t in trans):
+            raise StrategyFormatError(f"{where}: 'trans' names an unknown node")
+        ranks.append(rank)
+        succ.append(tuple(trans))
+    init = data.get("initial")
+    if init is None:
+        comp = _Compiled.of(spec)
+        initial = tuple(i for i, s in enumerate(states)
+                        if comp.checks["env_init"](s, None) < 0
+                        and comp.checks["sys_init"](s, None) < 0)
+    elif isinstance(init, list) and all(isinstance(t, int) and 0 <= t < len(ids) for t in init):
+        initial = tuple(init)
+    else:
+        raise StrategyFormatError("'initial' must list node ids")
+    return Machine(tuple(states), tuple(ranks), tuple(succ), initial)
+
+
+# --------------------------------------------------------------------------- the checks
+
+
+def _describe(section: str, clause: Clause) -> str:
+    from synthesis.spec import SLUGS_HEADER
+
+    return f"{SLUGS_HEADER[section]} {clause.describe()}"  # type: ignore[index]
+
+
+def _key(spec: Spec, s: Mapping[str, Value], names: Sequence[str]) -> tuple[Value, ...]:
+    del spec  # Unused.
+    return tuple(s[n] for n in names)
+
+
+def _check_initial(spec: Spec, comp: _Compiled, m: Machine, robotics: bool) -> VerifyResult | None:
+    env_init, sys_init = comp.checks["env_init"], comp.checks["sys_init"]
+    names = spec.input_names if not robotics else tuple(v.name for v in spec.variables)
+    covered: set[tuple[Value, ...]] = set()
+    for i in m.initial:
+        s = m.states[i]
+        if env_init(s, None) >= 0:
+            continue
+        k = sys_init(s, None)
+        if k >= 0:
+            c = comp.clauses["sys_init"][k]
+            return VerifyResult(False, f"initial node {i} breaks {_describe('sys_init', c)}",
+                                i, c)
+        covered.add(_key(spec, s, names))
+    pool = spec.env_vars if not robotics else spec.variables
+    cons = comp.clauses["env_init"] + (comp.clauses["sys_init"] if robotics else ())
+    for val in Enumerator(pool, cons, primed=False).run({}):
+        if _key(spec, val, names) not in covered:
+            shown = ", ".join(f"{n}={val[n]}" for n in names)
+            what = "input" if not robotics else "initial state"
+            return VerifyResult(False, f"no initial node for the {what} {shown}", None, None)
+    return None
+
+
+def _reachable_edges(
+    comp: _Compiled, m: Machine
+) -> tuple[list[int], list[list[tuple[int, int]]], VerifyResult | None]:
+    """Explores legal edges from the initial nodes, checking SYS_TRANS on each.
+
+    Returns:
+        (reachable node ids, per node the legal edges as (target, liveness mask), a failure or
+        None). Bits 0..a-1 of a mask are the ENV_LIVENESS lines, bits a.. the SYS_LIVENESS lines.
+    """
+    env_t, sys_t = comp.checks["env_safety"], comp.checks["sys_safety"]
+    progs = (*comp.progs["env_prog"], *comp.progs["sys_prog"])
+    edges: list[list[tuple[int, int]]] = [[] for _ in m.states]
+    env_init = comp.checks["env_init"]
+    order = [i for i in dict.fromkeys(m.initial) if env_init(m.states[i], None) < 0]
+    seen = set(order)
+    head = 0
+    while head < len(order):
+        i = order[head]
+        head += 1
+        s = m.states[i]
+        for t in m.succ[i]:
+            nxt = m.states[t]
+            if env_t(s, nxt) >= 0:
+                continue
+            k = sys_t(s, nxt)
+            if k >= 0:
+                c = comp.clauses["sys_safety"][k]
+                return order, edges, VerifyResult(
+                    False, f"edge {i} -> {t} breaks {_describe('sys_safety', c)}", i, c)
+            mask = 0
+            for b, f in enumerate(progs):
+                if f(s, nxt) < 0:
+                    mask |= 1 << b
+            edges[i].append((t, mask))
+            if t not in seen:
+                seen.add(t)
+                order.append(t)
+    return order, edges, None
+
+
+def _check_complete(
+    spec: Spec, comp: _Compiled, m: Machine, nodes: list[int]
+) -> VerifyResult | None:
+    names = spec.input_names
+    enum = Enumerator(spec.env_vars, comp.clauses["env_safety"], primed=True)
+    for i in nodes:
+        have = {_key(spec, m.states[t], names) for t in m.succ[i]}
+        for val in enum.run(m.states[i]):
+            if _key(spec, val, names) not in have:
+                shown = ", ".join(f"{n}'={val[n]}" for n in names)
+                return VerifyResult(False, f"node {i} has no successor for the legal input {shown}",
+                                    i, None)
+    return None
+
+
+def _sccs(nodes: list[int], adj: Mapping[int, list[int]]) -> list[list[int]]:
+    """Tarjan's strongly connected components, iteratively."""
+    index: dict[int, int] = {}
+    low: dict[int, int] = {}
+    on: set[int] = set()
+    stack: list[int] = []
+    out: list[list[int]] = []
+    counter = 0
+    for root in nodes:
+        if root in index:
+            continue
+        work = [(root, 0)]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on.add(root)
+        while work:
+            v, pi = work[-1]
+            nbrs = adj.get(v, [])
+            if pi < len(nbrs):
+                work[-1] = (v, pi + 1)
+                w = nbrs[pi]
+                if w not in index:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on.add(w)
+                    work.append((w, 0))
+                elif w in on:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                u = work[-1][0]
+                low[u] = min(low[u], low[v])
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    w = stack.pop()
+                    on.discard(w)
+                    comp.append(w)
+                    if w == v:
+                        break
+                out.append(comp)
+    return out
+
+
+def _check_liveness(comp: _Compiled, nodes: list[int], edges: list[list[tuple[int, int]]]
+                    ) -> VerifyResult | None:
+    n_env = len(comp.clauses["env_prog"])
+    all_env = (1 << n_env) - 1
+    for j, goal in enumerate(comp.clauses["sys_prog"]):
+        bit = 1 << (n_env + j)
+        adj = {i: [t for t, mk in edges[i] if not mk & bit] for i in nodes}
+        for scc in _sccs(nodes, adj):
+            members = set(scc)
+            seen_env = 0
+            for i in scc:
+                for t, mk in edges[i]:
+                    if t in members and not mk & bit:
+                        seen_env |= mk & all_env
+            if seen_env == all_env and any(t in members for i in scc for t in adj[i]):
+                node = min(scc)
+                return VerifyResult(
+                    False,
+                    f"reachable cycle through node {node} ({len(scc)} nodes) satisfies every "
+                    f"ENV_LIVENESS line but never {_describe('sys_prog', goal)}",
+                    node, goal)
+    return None
+
+
+def verify(spec: Spec, strategy: Mapping[str, Any] | Machine, *, robotics: bool = False
+           ) -> VerifyResult:
+    """Checks an explicit strategy against a spec by explicit-state exploration.
+
+    Args:
+        spec: The specification.
+        strategy: A parsed strategy JSON document (ours or slugs-json) or a :class:`Machine`.
+        robotics: Use Slugs' ``--sysInitRoboticsSemantics`` for the initial condition.
+
+    Returns:
+        The verdict, naming the node and spec line of the first problem found.
+
+    Raises:
+        StrategyFormatError: The document is not a strategy for this spec.
+    """
+    m = strategy if isinstance(strategy, Machine) else load_machine(spec, strategy)
+    comp = _Compiled.of(spec)
+    bad = _check_initial(spec, comp, m, robotics)
+    if bad is not None:
+        return bad
+    nodes, edges, bad = _reachable_edges(comp, m)
+    if bad is not None:
+        return bad
+    bad = _check_complete(spec, comp, m, nodes)
+    if bad is not None:
+        return bad
+    bad = _check_liveness(comp, nodes, edges)
+    if bad is not None:
+        return bad
+    return VerifyResult(True, f"verified: {len(nodes)} reachable nodes")
+
+
+def verify_file(spec: Spec, path: str | Path, *, robotics: bool = False) -> VerifyResult:
+    """Reads a strategy JSON file and verifies it (see :func:`verify`).
+
+    Raises:
+        StrategyFormatError: The file is unreadable or not a strategy for the spec.
+    """
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise StrategyFormatError(f"{path}: cannot read strategy: {exc}") from None
+    return verify(spec, data, robotics=robotics)

@@ -1,0 +1,542 @@
+"""GR(1) strategies from the fixpoint iterates: a symbolic controller and its explicit machine.
+
+The strategy is the standard one of Piterman, Pnueli and Sa'ar (VMCAI 2006) and Bloem et al.
+(JCSS 78(3), 2012, section 5), for Slugs' transition-based fixpoint. Its memory is the index j of
+the goal being pursued. In a state s of Z, with ``r`` the least index such that s lies in the
+Y-iterate ``y_layers[j][r]`` and ``i`` the least assumption with s in ``x_layers[j][r][i]``, the
+allowed moves for the environment's next input x' are the y' with
+
+* rho_1 (switch goals): ``rho_s & G_j & Z'`` -- the goal is met on this step; the next goal
+  becomes ``j + 1 mod n``;
+* rho_2 (descend): ``rho_s & Y_{r-1}'`` -- one attractor layer closer to the goal;
+* rho_3 (persist): ``rho_s & !A_i & X_{j,r,i}'`` -- stay in the nu X fixpoint while
+  assumption A_i is not met (if this goes on forever, the environment broke A_i).
+
+The ranks (r, i) never increase between goal switches, so every goal is met again unless an
+assumption is met only finitely often. Among the allowed moves the controller applies the user's
+preference predicates as lexicographic filters (each kept whenever it leaves some allowed move),
+then prefers rho_1 over rho_2 over rho_3, then the lowest output values (variables in declaration
+order, each numerically smallest first). All choices are made on BDDs restricted to the concrete
+state (``let``), so :class:`Strategy.move` and the explicit machine from :func:`explicit` agree.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from synthesis.check import compile_clauses
+from synthesis.encoding import BDD
+from synthesis.explicit import ExplicitStrategy
+from synthesis.fixpoint import Solution, realizable, solve
+from synthesis.game import Game, compile_spec
+from synthesis.spec import BinOp, Clause, Compare, Expr, IntConst, Spec, Var, Variable
+
+__all__ = [
+    "AssumptionViolation",
+    "Strategy",
+    "Transducer",
+    "Unrealizable",
+    "explicit",
+    "synthesize",
+]
+
+Value = int | bool
+
+
+class Unrealizable(Exception):
+    """The specification is unrealizable; no strategy exists."""
+
+
+class AssumptionViolation(Exception):
+    """The environment's inputs break its assumptions (ENV_INIT or ENV_TRANS).
+
+    Attributes:
+        clause: The violated spec line.
+        state: The current full valuation (empty for an initial violation).
+        inputs: The offending inputs.
+    """
+
+    def __init__(self, clause: Clause, state: Mapping[str, Value], inputs: Mapping[str, Value],
+                 section: str = "ENV_TRANS") -> None:
+        self.clause = clause
+        self.state = dict(state)
+        self.inputs = dict(inputs)
+        self.section = section
+        shown = ", ".join(f"{k}={v}" for k, v in self.inputs.items())
+        super().__init__(f"inputs ({shown}) break {section} {clause.describe()}")
+
+
+# --------------------------------------------------------------------------- value coding
+
+
+@dataclass(frozen=True)
+class _Coder:
+    """Fast conversion between variable values and bit assignments (Slugs' encoding)."""
+
+    variables: tuple[Variable, ...]
+    bits: tuple[tuple[str, ...], ...]
+
+    @staticmethod
+    def of(game: Game, variables: Sequence[Variable]) -> _Coder:
+        enc = game.encoding
+        return _Coder(tuple(variables), tuple(enc.bits[v.name] for v in variables))
+
+    def encode(self, values: Mapping[str, Value], *, primed: bool = False) -> dict[str, bool]:
+        out: dict[str, bool] = {}
+        tick = "'" if primed else ""
+        for v, names in zip(self.variables, self.bits, strict=True):
+            number = int(values[v.name]) - v.lo
+            for k, b in enumerate(names):
+                out[b + tick] = bool((number >> k) & 1)
+        return out
+
+    def decode(self, assignment: Mapping[str, bool], *, primed: bool = False) -> dict[str, Value]:
+        out: dict[str, Value] = {}
+        tick = "'" if primed else ""
+        for v, names in zip(self.variables, self.bits, strict=True):
+            number = 0
+            for k, b in enumerate(names):
+                if assignment[b + tick]:
+                    number |= 1 << k
+            out[v.name] = bool(number) if v.is_bool else v.lo + number
+        return out
+
+    def min_order(self, *, primed: bool) -> tuple[str, ...]:
+        """Bits in the order that makes lexicographic bit minimisation = value minimisation."""
+        tick = "'" if primed else ""
+        return tuple(b + tick for names in self.bits for b in reversed(names))
+
+
+def _range_clauses(variables: Sequence[Variable], primed: bool) -> list[Clause]:
+    out = []
+    for v in variables:
+        if v.is_bool or (v.size & (v.size - 1)) == 0:
+            continue
+        ref = Var(v.name, primed)
+        e = BinOp("&", Compare("<=", IntConst(v.lo), ref), Compare("<=", ref, IntConst(v.hi)))
+        mark = "'" if primed else ""
+        out.append(Clause(e, 0, f"range of {v.name}", f"{v.lo} <= {v.name}{mark} <= {v.hi}"))
+    return out
+
+
+def _value_ok(v: Variable, x: Any) -> bool:
+    if v.is_bool:
+        return isinstance(x, bool) or (isinstance(x, int) and x in (0, 1))
+    return isinstance(x, int) and not isinstance(x, bool) and v.lo <= x <= v.hi
+
+
+# --------------------------------------------------------------------------- the transducer
+
+
+class Transducer:
+    """The symbolic GR(1) strategy relation, restricted on demand to concrete states.
+
+    Immutable after construction apart from caches of derived BDDs.
+
+    Args:
+        solution: A solved, realizable game.
+        preferences: Formulas over the current and next state, applied in order as filters.
+        robotics: Whether Slugs' robotics semantics is used for initial states.
+    """
+
+    def __init__(self, solution: Solution, preferences: Sequence[Expr] = (), *,
+                 robotics: bool = False) -> None:
+        self.solution = solution
+        self.game = solution.game
+        self.robotics = robotics
+        g = self.game
+        self.bdd = g.bdd
+        self.inputs = _Coder.of(g, g.spec.env_vars)
+        self.outputs = _Coder.of(g, g.spec.sys_vars)
+        self.state_coder = _Coder.of(g, g.spec.variables)
+        self.n_goals = len(g.sys_prog)
+        self.yp = tuple(g.output_bits_primed)
+        self.xp = tuple(g.input_bits_primed)
+        self.y_order = self.outputs.min_order(primed=True)
+        self.y_order_now = self.outputs.min_order(primed=False)
+        self.preferences = tuple(g.expr_to_bdd(p) for p in preferences)
+        zp = g.prime(solution.winning)
+        self._t1 = tuple(g.sys_trans & goal & zp for goal in g.sys_prog)
+        self._not_a = tuple(~a for a in g.env_prog)
+        self._cache: dict[tuple[int, int, int], BDD] = {}
+
+    # ------------------------------------------------------------------ ranks
+
+    def _member(self, s_bits: Mapping[str, bool], u: BDD) -> bool:
+        return self.bdd.let(s_bits, u) == self.bdd.true
+
+    def rank(self, j: int, s_bits: Mapping[str, bool]) -> int:
+        """Least r with the state in ``y_layers[j][r]`` (binary search; -1 outside Z)."""
+        layers = self.solution.y_layers[j]
+        lo, hi = 0, len(layers) - 1
+        if hi < 0 or not self._member(s_bits, layers[hi]):
+            return -1
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if self._member(s_bits, layers[mid]):
+                hi = mid
+            else:
+                lo = mid + 1
+        return lo
+
+    def persist_index(self, j: int, r: int, s_bits: Mapping[str, bool]) -> int:
+        """Least assumption i with the state in ``x_layers[j][r][i]``."""
+        for i, x in enumerate(self.solution.x_layers[j][r]):
+            if self._member(s_bits, x):
+                return i
+        return -1
+
+    def _t2(self, j: int, r: int) -> BDD:
+        key = (2, j, r)
+        if key not in self._cache:
+            g = self.game
+            self._cache[key] = (g.sys_trans & g.prime(self.solution.y_layers[j][r - 1])
+                                if r > 0 else self.bdd.false)
+        return self._cache[key]
+
+    def _t3(self, j: int, r: int, i: int) -> BDD:
+        key = (3 + i, j, r)
+        if key not in self._cache:
+            g = self.game
+            x = self.solution.x_layers[j][r][i]
+            self._cache[key] = g.sys_trans & self._not_a[i] & g.prime(x)
+        return self._cache[key]
+
+    # ------------------------------------------------------------------ choice
+
+    def options(self, s_bits: Mapping[str, bool], j: int,
+                x_bits: Mapping[str, bool] | None = None) -> tuple[BDD, BDD]:
+        """The chosen moves from state s with goal j.
+
+        Args:
+            s_bits: The current state's bit assignment.
+            j: The goal index.
+            x_bits: The next inputs' (primed) bit assignment, or None for all of them.
+
+        Returns:
+            (moves that meet goal j, the other moves): BDDs over the primed bits (over y' only
+            when `x_bits` is given), functional in x': one y' for each legal x'.
+        """
+        r = self.rank(j, s_bits)
+        if r < 0:
+            return self.bdd.false, self.bdd.false
+        i = self.persist_index(j, r, s_bits)
+        fix = dict(s_bits) if x_bits is None else {**s_bits, **x_bits}
+        let = self.bdd.let
+        s1 = let(fix, self._t1[j])
+        s2 = let(fix, self._t2(j, r))
+        s3 = let(fix, self._t3(j, r, i)) if i >= 0 else self.bdd.false
+        allowed = s1 | s2 | s3
+        if x_bits is None:
+            allowed &= let(fix, self.game.env_trans)
+        allowed = self._prefer(allowed, fix)
+        exist = self.bdd.exist
+        c1 = allowed & s1
+        rest = allowed & ~exist(self.yp, c1)
+        c2 = rest & s2
+        c23 = c2 | (rest & ~exist(self.yp, c2))
+        return self._lexmin(c1), self._lexmin(c23)
+
+    def _prefer(self, allowed: BDD, fix: Mapping[str, bool]) -> BDD:
+        for p in self.preferences:
+            ap = allowed & self.bdd.let(fix, p)
+            allowed = ap | (allowed & ~self.bdd.exist(self.yp, ap))
+        return allowed
+
+    def _lexmin(self, u: BDD, order: Sequence[str] | None = None) -> BDD:
+        """Keeps, for every valuation of the other bits, the lexicographically least `order`."""
+        order = self.y_order if order is None else order
+        bdd = self.bdd
+        for k, b in enumerate(order):
+            if u == bdd.false:
+                return u
+            vb = bdd.var(b)
+            can0 = bdd.exist(order[k:], u & ~vb)
+            u = u & (~vb | ~can0)
+        return u
+
+    def initial_choice(self, x: Mapping[str, Value]) -> BDD:
+        """Winning initial outputs for inputs x: ``theta_s & Z`` restricted, least values."""
+        g = self.game
+        u = self.bdd.let(self.inputs.encode(x), g.sys_init & self.solution.winning)
+        return self._lexmin(u, self.y_order_now)
+
+    def next_goal(self, j: int) -> int:
+        """The goal after j."""
+        return (j + 1) % self.n_goals
+
+
+# --------------------------------------------------------------------------- controller
+
+
+class Strategy:
+    """An in-process GR(1) controller: call :meth:`initial` once, then :meth:`move` per step.
+
+    The object holds its memory (goal counter and current state); :meth:`reset` forgets it. The
+    symbolic part (:class:`Transducer`) is immutable and may be shared.
+
+    Attributes:
+        spec: The specification.
+        transducer: The symbolic strategy.
+    """
+
+    def __init__(self, transducer: Transducer) -> None:
+        self.transducer = transducer
+        self.spec: Spec = transducer.game.spec
+        spec = self.spec
+        self._env_init = tuple(spec.env_init) + tuple(_range_clauses(spec.env_vars, False))
+        self._env_trans = tuple(spec.env_safety) + tuple(_range_clauses(spec.env_vars, True))
+        self._sys_init = tuple(spec.sys_init) + tuple(_range_clauses(spec.sys_vars, False))
+        self._check_init = compile_clauses([c.expr for c in self._env_init])
+        self._check_trans = compile_clauses([c.expr for c in self._env_trans])
+        self._check_sys_init = compile_clauses([c.expr for c in self._sys_init])
+        self._goal = 0
+        self._state: dict[str, Value] | None = None
+        self._bits: dict[str, bool] | None = None
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        """Names of the inputs, in declaration order."""
+        return self.spec.input_names
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        """Names of the outputs, in declaration order."""
+        return self.spec.output_names
+
+    @property
+    def goal(self) -> int:
+        """Index of the SYS_LIVENESS line currently pursued."""
+        return self._goal
+
+    @property
+    def state(self) -> dict[str, Value]:
+        """The current full valuation (empty before :meth:`initial`)."""
+        return dict(self._state or {})
+
+    def reset(self) -> None:
+        """Forgets the current state and goal; the next call must be :meth:`initial`."""
+        self._goal = 0
+        self._state = None
+        self._bits = None
+
+    def _inputs(self, inputs: Mapping[str, Value]) -> dict[str, Value]:
+        out: dict[str, Value] = {}
+        for v in self.spec.env_vars:
+            if v.name not in inputs:
+                raise ValueError(f"missing input {v.name!r}")
+            x = inputs[v.name]
+            if not isinstance(x, bool | int):
+                raise ValueError(f"input {v.name}: {x!r} is not a Boolean or integer")
+            out[v.name] = bool(x) if v.is_bool else int(x)
+        unknown = set(inputs) - set(out)
+        if unknown:
+            raise ValueError(f"unknown input {sorted(unknown)[0]!r}")
+        return out
+
+    def _range_violation(self, x: Mapping[str, Value], primed: bool) -> Clause | None:
+        for v in self.spec.env_vars:
+            if not _value_ok(v, x[v.name]):
+                mark = "'" if primed else ""
+                return Clause(IntConst(0), 0, f"range of {v.name}",
+                              f"{v.lo} <= {v.name}{mark} <= {v.hi}")
+        return None
+
+    def initial(self, inputs: Mapping[str, Value],
+                outputs: Mapping[str, Value] | None = None) -> dict[str, Value]:
+        """Starts a play: picks winning initial outputs for the initial inputs.
+
+        Args:
+            inputs: Initial input values (must satisfy ENV_INIT).
+            outputs: Robotics semantics: the given initial outputs (checked against SYS_INIT
+                and the winning region) instead of a choice.
+
+        Returns:
+            The outputs, name -> value.
+
+        Raises:
+            AssumptionViolation: The inputs break ENV_INIT (or a variable range).
+            ValueError: No winning initial state with these inputs (or given outputs).
+        """
+        x = self._inputs(inputs)
+        bad = self._range_violation(x, False)
+        k = self._check_init(x, None) if bad is None else -1
+        if bad is not None or k >= 0:
+            raise AssumptionViolation(bad or self._env_init[k], {}, x, "ENV_INIT")
+        t = self.transducer
+        if outputs is not None:
+            y = {v.name: outputs[v.name] for v in self.spec.sys_vars}
+            full = {**x, **y}
+            if not all(_value_ok(v, full[v.name]) for v in self.spec.sys_vars) or \
+                    self._check_sys_init(full, None) >= 0:
+                raise ValueError("the given initial outputs break SYS_INIT")
+            if not t._member(t.state_coder.encode(full), t.solution.winning):
+                raise ValueError("the given initial state is not winning")
+        else:
+            u = t.initial_choice(x)
+            if u == t.bdd.false:
+                raise ValueError("no winning initial output for these inputs")
+            y = t.outputs.decode(next(iter(t.bdd.pick_iter(u, care_vars=set(t.game.output_bits)))))
+        self._state = {**x, **y}
+        self._bits = t.state_coder.encode(self._state)
+        self._goal = 0
+        return dict(y)
+
+    def move(self, inputs: Mapping[str, Value]) -> dict[str, Value]:
+        """One step: the environment's next inputs in, the system's next outputs out.
+
+        Args:
+            inputs: The next input values.
+
+        Returns:
+            The next outputs, name -> value.
+
+        Raises:
+            AssumptionViolation: The inputs break ENV_TRANS (the state is left unchanged).
+            RuntimeError: Called before :meth:`initial`, or the state left the winning region.
+        """
+        if self._state is None or self._bits is None:
+            raise RuntimeError("call initial() before move()")
+        x = self._inputs(inputs)
+        bad = self._range_violation(x, True)
+        k = self._check_trans(self._state, x) if bad is None else -1
+        if bad is not None or k >= 0:
+            raise AssumptionViolation(bad or self._env_trans[k], self._state, x)
+        t = self.transducer
+        c1, c23 = t.options(self._bits, self._goal, t.inputs.encode(x, primed=True))
+        if c1 != t.bdd.false:
+            chosen, goal = c1, t.next_goal(self._goal)
+        elif c23 != t.bdd.false:
+            chosen, goal = c23, self._goal
+        else:
+            raise RuntimeError("no winning move: the state is outside the winning region")
+        pick = next(iter(t.bdd.pick_iter(chosen, care_vars=set(t.yp))))
+        y = t.outputs.decode(pick, primed=True)
+        self._state = {**x, **y}
+        self._bits = t.state_coder.encode(self._state)
+        self._goal = goal
+        return dict(y)
+
+
+# --------------------------------------------------------------------------- entry points
+
+
+def synthesize(spec: Spec, *, robotics: bool = False, preferences: Sequence[Expr] = ()
+               ) -> Strategy:
+    """Solves a spec and returns a controller.
+
+    Args:
+        spec: The specification.
+        robotics: Use Slugs' robotics semantics for the realizability test.
+        preferences: Formulas over the current and next state (e.g. ``Go' = RS'``), applied in
+            order as filters among the winning moves whenever some move satisfies them.
+
+    Raises:
+        Unrealizable: The spec has no winning strategy.
+        SpecError: The spec (or a preference) is ill-formed.
+    """
+    solution = solve(compile_spec(spec))
+    return strategy_of(solution, robotics=robotics, preferences=preferences)
+
+
+def strategy_of(solution: Solution, *, robotics: bool = False,
+                preferences: Sequence[Expr] = ()) -> Strategy:
+    """A controller for an already solved game (see :func:`synthesize`).
+
+    Raises:
+        Unrealizable: The game is not won by the system.
+    """
+    if not realizable(solution, robotics=robotics):
+        where = solution.game.spec.source or "the spec"
+        raise Unrealizable(f"{where} is unrealizable"
+                           + (" (robotics semantics)" if robotics else ""))
+    return Strategy(Transducer(solution, preferences, robotics=robotics))
+
+
+def explicit(strategy_or_solution: Strategy | Solution | Transducer) -> ExplicitStrategy:
+    """Enumerates the reachable Mealy machine of a strategy.
+
+    Nodes are (full valuation, goal index); the initial nodes are, for each input valuation of
+    ENV_INIT, the controller's initial choice (default semantics), or every state of
+    ``theta_e & theta_s`` (robotics semantics). Each node has one successor per legal next input.
+
+    Args:
+        strategy_or_solution: A controller, its transducer, or a realizable solution (then the
+            default strategy without preferences is used).
+
+    Raises:
+        Unrealizable: A solution that is not realizable.
+    """
+    if isinstance(strategy_or_solution, Strategy):
+        t = strategy_or_solution.transducer
+    elif isinstance(strategy_or_solution, Transducer):
+        t = strategy_or_solution
+    else:
+        t = strategy_of(strategy_or_solution).transducer
+    return _enumerate(t)
+
+
+def _initial_states(t: Transducer) -> list[dict[str, bool]]:
+    g = t.game
+    bdd = t.bdd
+    if t.robotics:
+        u = g.env_init & g.sys_init & t.solution.winning
+        return [dict(a) for a in bdd.pick_iter(u, care_vars=set(g.state_bits))]
+    out = []
+    for a in bdd.pick_iter(g.env_init, care_vars=set(g.input_bits)):
+        x = t.inputs.decode(a)
+        u = t.initial_choice(x)
+        if u == bdd.false:
+            continue
+        pick = next(iter(bdd.pick_iter(u, care_vars=set(g.output_bits))))
+        out.append({**a, **pick})
+    return out
+
+
+def _enumerate(t: Transducer) -> ExplicitStrategy:
+    g = t.game
+    bdd = t.bdd
+    coder = t.state_coder
+    primed = set(g.input_bits_primed) | set(g.output_bits_primed)
+    unprime = {b + "'": b for b in g.state_bits}
+    keys: dict[tuple[tuple[bool, ...], int], int] = {}
+    states: list[dict[str, bool]] = []
+    ranks: list[int] = []
+    succ: list[list[int]] = []
+    order = tuple(g.state_bits)
+
+    def node(bits: dict[str, bool], j: int) -> int:
+        key = (tuple(bits[b] for b in order), j)
+        idx = keys.get(key)
+        if idx is None:
+            idx = len(states)
+            keys[key] = idx
+            states.append(bits)
+            ranks.append(j)
+            succ.append([])
+        return idx
+
+    initial = [node(s, 0) for s in _initial_states(t)]
+    head = 0
+    while head < len(states):
+        s, j = states[head], ranks[head]
+        c1, c23 = t.options(s, j)
+        out: list[int] = []
+        for u, jn in ((c1, t.next_goal(j)), (c23, j)):
+            if u == bdd.false:
+                continue
+            for a in bdd.pick_iter(u, care_vars=primed):
+                out.append(node({unprime[k]: v for k, v in a.items()}, jn))
+        succ[head] = out
+        head += 1
+    values = [coder.decode(s) for s in states]
+    return ExplicitStrategy(
+        spec=g.spec,
+        states=tuple(values),
+        ranks=tuple(ranks),
+        succ=tuple(tuple(x) for x in succ),
+        initial=tuple(dict.fromkeys(initial)),
+        robotics=t.robotics,
+    )

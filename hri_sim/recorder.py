@@ -30,6 +30,7 @@ BACKLOG_LOWER = "plots/backlog/lower_bound"
 BACKLOG_UPPER = "plots/backlog/upper_bound"
 STATE = "plots/state"  # one child per spec variable: plots/state/RS, plots/state/Go, ...
 WRIST_FORCE = "plots/wrist_force"
+WORKER_PRESENT = "plots/state/worker_present"  # 1 while the worker is at her station, else 0
 EVENTS = "events"
 
 # Body groups (second path element under /world).
@@ -387,26 +388,29 @@ class Recorder:
         pose_hz: Body-pose (and wrist-force) sampling rate in Hz of simulated time.
         laser_hz: Laser-scan sampling rate in Hz; 0 disables the scan.
         levels: Backlog resolution of the spec (BL = levels is 100 %).
-        bl_max: The guarantee's upper backlog bound in spec units (drawn as a reference line).
+        bl_min: The guarantee's exclusive lower backlog bound in spec units (BL > bl_min).
+        bl_max: The guarantee's upper backlog bound in spec units (BL <= bl_max).
+            Both bounds are drawn as reference series beside the backlog.
         flush_seconds: Longest wall time between flushes to the file.
         camera_size: Head image (width, height) in pixels.
     """
 
     def __init__(self, path: str | Path, *, camera_hz: float = 0.0, pose_hz: float = 20.0,
-                 laser_hz: float = 5.0, levels: int = 30, bl_max: int = 26,
+                 laser_hz: float = 5.0, levels: int = 30, bl_min: int = 0, bl_max: int = 26,
                  flush_seconds: float = 1.0, camera_size: tuple[int, int] = (160, 120)) -> None:
         if pose_hz <= 0:
             raise ValueError(f"pose_hz must be > 0, got {pose_hz}")
         if camera_hz < 0 or laser_hz < 0:
             raise ValueError("camera_hz and laser_hz must be >= 0")
-        if levels <= 0 or not 0 < bl_max <= levels:
-            raise ValueError(f"need 0 < bl_max <= levels, got bl_max={bl_max}, levels={levels}")
+        if levels <= 0 or not 0 <= bl_min < bl_max <= levels:
+            raise ValueError(f"need 0 <= bl_min < bl_max <= levels, got bl_min={bl_min}, "
+                             f"bl_max={bl_max}, levels={levels}")
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._camera_dt = 1.0 / camera_hz if camera_hz else None
         self._pose_dt = 1.0 / pose_hz
         self._laser_dt = 1.0 / laser_hz if laser_hz else None
-        self._levels, self._bl_max = levels, bl_max
+        self._levels, self._bl_min, self._bl_max = levels, bl_min, bl_max
         self._flush_seconds = flush_seconds
         self._camera_size = camera_size
         self._rec = rr.RecordingStream(APP_ID, send_properties=True)
@@ -419,6 +423,7 @@ class Recorder:
         self._poses: _PoseBuffer | None = None
         self._pose_index: np.ndarray | None = None
         self._force = _ScalarBuffer(WRIST_FORCE)
+        self._worker = _ScalarBuffer(WORKER_PRESENT)
         self._laser = _PointsBuffer(LASER)
         self._state_series: set[str] = set()
         self.rows = {"spec_steps": 0, "events": 0, "pose_frames": 0}
@@ -483,7 +488,7 @@ class Recorder:
             bl_percent = 100.0 * float(inputs["BL"]) / self._levels
         if bl_percent is not None:
             self._rec.log(BACKLOG, rr.Scalars(float(bl_percent)))
-        self._rec.log(BACKLOG_LOWER, rr.Scalars(0.0))
+        self._rec.log(BACKLOG_LOWER, rr.Scalars(100.0 * self._bl_min / self._levels))
         self._rec.log(BACKLOG_UPPER, rr.Scalars(100.0 * self._bl_max / self._levels))
         for name, value in {**inputs, **outputs}.items():
             if isinstance(value, bool | int | float | np.integer | np.floating):
@@ -542,6 +547,7 @@ class Recorder:
         if self._poses is not None:
             self._poses.send(self._rec)
         self._force.send(self._rec)
+        self._worker.send(self._rec)
         self._laser.send(self._rec)
 
     def _flush(self, force: bool = False) -> None:
@@ -561,6 +567,10 @@ class Recorder:
         if wrench is not None:
             force = np.asarray(wrench()[0], dtype=float)
             self._force.add(t, self._step, [*force, float(np.linalg.norm(force))])
+        present = getattr(world, "worker_present", None)
+        if present is not None:
+            self._worker.add(t, self._step, [float(bool(present() if callable(present)
+                                                        else present))])
 
     def _sample_laser(self, world: Any, t: float) -> None:
         if not (hasattr(world, "laser_ranges") and hasattr(world, "base_pose")):
@@ -594,8 +604,8 @@ class Recorder:
     def _log_series_styles(self) -> None:
         self._rec.log(BACKLOG, rr.SeriesLines(names="backlog", colors=[31, 119, 180], widths=2.5),
                       static=True)
-        upper = 100.0 * self._bl_max / self._levels
-        for path, label in ((BACKLOG_LOWER, "lower bound 0 %"),
+        lower, upper = (100.0 * b / self._levels for b in (self._bl_min, self._bl_max))
+        for path, label in ((BACKLOG_LOWER, f"lower bound {lower:.1f} % (exclusive)"),
                             (BACKLOG_UPPER, f"upper bound {upper:.1f} %")):
             self._rec.log(path, rr.SeriesLines(names=label, colors=[200, 40, 40], widths=1.0),
                           static=True)
@@ -659,6 +669,9 @@ def _as_dict(obj: Any) -> dict[str, Any]:
         return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
     if hasattr(obj, "_asdict"):
         return dict(obj._asdict())
+    if isinstance(obj, list | tuple) and all(isinstance(p, list | tuple) and len(p) == 2
+                                             for p in obj):
+        return {str(k): v for k, v in obj}
     return {k: v for k, v in vars(obj).items() if not k.startswith("_")} if hasattr(
         obj, "__dict__") else {}
 

@@ -82,6 +82,10 @@ class FakeWorld:
         r[::4] = np.inf
         return r
 
+    @property
+    def worker_present(self) -> bool:
+        return not 4.0 <= self.data.time < 6.0  # a two-second break
+
     def wrist_wrench(self):
         return np.array([0.0, 0.0, -1.5]), np.zeros(3)
 

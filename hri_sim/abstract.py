@@ -29,6 +29,7 @@ violations; a strategy that refuses an illegal input ends the episode cleanly.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
@@ -42,11 +43,13 @@ __all__ = [
     "AbstractEpisode",
     "AbstractGame",
     "ControllerError",
+    "ExplicitController",
     "Faults",
     "MemorylessController",
     "PureController",
     "as_pure",
     "run_abstract_episode",
+    "synthesized_controller",
 ]
 
 StateTuple = tuple[Any, ...]
@@ -128,6 +131,70 @@ class _StatefulReplay:
         return out, self.inner.snapshot()
 
 
+class ExplicitController:
+    """A synthesized strategy's explicit Mealy machine as a :class:`PureController`.
+
+    Memory is the machine's node id; an answer is a successor look-up (a dict per node, built
+    on first use), so it is exact and fast. Inputs for which a node has no successor (outside
+    the strategy's assumptions) raise :class:`ControllerError`.
+
+    Args:
+        machine: A ``synthesis.explicit.ExplicitStrategy``.
+    """
+
+    def __init__(self, machine: Any) -> None:
+        self.machine = machine
+        self.input_names = tuple(machine.spec.input_names)
+        self.output_names = tuple(machine.spec.output_names)
+        self._tables: dict[int, dict[StateTuple, int]] = {}
+        self._initial = {self._key(machine.states[n]): n for n in machine.initial}
+
+    def _key(self, valuation: Mapping[str, Any]) -> StateTuple:
+        return tuple(valuation[n] for n in self.input_names)
+
+    def _outputs(self, node: int) -> dict[str, Any]:
+        st = self.machine.states[node]
+        return {n: st[n] for n in self.output_names}
+
+    def start(self, inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """See :class:`PureController`."""
+        node = self._initial.get(self._key(inputs))
+        if node is None:
+            raise ControllerError("no winning initial output for these inputs")
+        return self._outputs(node), node
+
+    def react(self, memory: Hashable, state: Mapping[str, Any],
+              inputs: Mapping[str, Any]) -> tuple[dict[str, Any], Hashable]:
+        """See :class:`PureController`."""
+        node = int(memory)  # type: ignore[call-overload]
+        table = self._tables.get(node)
+        if table is None:
+            table = {self._key(self.machine.states[m]): m for m in self.machine.succ[node]}
+            self._tables[node] = table
+        nxt = table.get(self._key(inputs))
+        if nxt is None:
+            shown = ", ".join(f"{n}={inputs[n]}" for n in self.input_names)
+            raise ControllerError(f"the strategy has no move for inputs {shown} "
+                                  f"(outside its assumptions) at node {node}")
+        return self._outputs(nxt), nxt
+
+
+def synthesized_controller(spec: Spec, preferences: Sequence[Any] = ()
+                           ) -> tuple[ExplicitController, Any]:
+    """Synthesizes `spec` and returns (its explicit controller, the solver's Solution).
+
+    Raises:
+        ValueError: The spec is unrealizable or ill-formed (message from the solver).
+    """
+    from synthesis.strategy import Unrealizable, explicit, synthesize
+
+    try:
+        strategy = synthesize(spec, preferences=preferences)
+    except Unrealizable as e:
+        raise ValueError(str(e)) from None
+    return ExplicitController(explicit(strategy)), strategy.transducer.solution
+
+
 def as_pure(controller: Any) -> PureController:
     """Adapts a controller to :class:`PureController`.
 
@@ -157,25 +224,45 @@ def as_pure(controller: Any) -> PureController:
 class Faults:
     """Fault injection for abstract episodes.
 
+    Each rule is ``(pattern, probability)``: with that probability per step the environment
+    tries to break an ENV_TRANS clause whose label or text matches the regular expression
+    `pattern` (``""`` matches every clause), choosing uniformly among the matching clauses
+    that can be broken from the current state while every other clause holds; where none can,
+    it plays a legal move. At most one rule fires per step (probabilities summing past 1 are
+    scaled down).
+
     Attributes:
-        probability: Chance per step that the environment tries to break an assumption.
-        clauses: Which ENV_TRANS clauses it may break: substrings matched against each
-            clause's label and text (e.g. ``("Φd1", "Φd2")``); empty means any clause.
+        rules: The ``(pattern, probability)`` pairs.
     """
 
-    probability: float = 0.05
-    clauses: tuple[str, ...] = ()
+    rules: tuple[tuple[str, float], ...] = (("", 0.05),)
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.probability <= 1.0:
-            raise ValueError(f"fault probability must be in [0, 1], got {self.probability}")
+        for pattern, p in self.rules:
+            if not 0.0 <= p <= 1.0:
+                raise ValueError(f"fault rule {pattern!r}: probability must be in [0, 1], "
+                                 f"got {p}")
+            try:
+                re.compile(pattern)
+            except re.error as e:
+                raise ValueError(f"fault rule {pattern!r}: bad regular expression: {e}") from None
 
-    def select(self, clauses: Sequence[CompiledClause]) -> tuple[int, ...]:
-        """Indices of the clauses these faults target."""
-        if not self.clauses:
-            return tuple(range(len(clauses)))
-        return tuple(i for i, c in enumerate(clauses)
-                     if any(p in c.clause.label or p in c.formula for p in self.clauses))
+    @property
+    def total(self) -> float:
+        """Probability per step that some rule fires."""
+        return min(1.0, sum(p for _, p in self.rules))
+
+    def targets(self, clauses: Sequence[CompiledClause]) -> list[tuple[float, tuple[int, ...]]]:
+        """Per rule: (cumulative firing threshold, indices of the clauses it may break)."""
+        scale = 1.0 / max(1.0, sum(p for _, p in self.rules))
+        out, acc = [], 0.0
+        for pattern, p in self.rules:
+            rx = re.compile(pattern)
+            acc += p * scale
+            hit = tuple(i for i, c in enumerate(clauses)
+                        if rx.search(c.clause.label) or rx.search(c.formula))
+            out.append((acc, hit))
+        return out
 
 
 # --------------------------------------------------------------------------- enumeration
@@ -331,6 +418,8 @@ class AbstractGame:
         self.nodes: list[_Node] = []
         self._track_of: list[int] = []
         self._initial: list[tuple[int, tuple[int, ...], str]] | None = None
+        self.sys_keys = tuple(
+            clause_key(c.violation({}, {}, 0, 0.0, False)) for c in self.monitor.sys_safety)
         self.excluded_initial = 0
 
     def __getstate__(self) -> dict[str, Any]:
@@ -500,13 +589,14 @@ class AbstractEpisode:
 
 @dataclass
 class _Tally:
-    """Mutable per-episode accumulator (kept out of the hot loop where possible)."""
+    """Per-episode accumulator; builds full records only for the first few violations."""
 
     game: AbstractGame
     guarantee: int = 0
     assumption: int = 0
     by_clause: dict[str, int] = field(default_factory=dict)
     records: list[Violation] = field(default_factory=list)
+    kept: dict[str, int] = field(default_factory=lambda: {"guarantee": 0, "assumption": 0})
     broken: bool = False
 
     def add(self, v: Violation) -> None:
@@ -516,12 +606,20 @@ class _Tally:
             self.guarantee += 1
         else:
             self.assumption += 1
-        if sum(1 for r in self.records if r.kind == v.kind) < _MAX_RECORDS:
+        if self.kept[v.kind] < _MAX_RECORDS:
+            self.kept[v.kind] += 1
             self.records.append(v)
 
     def sys_failures(self, failed: tuple[int, ...], a: int, b: int, step: int) -> None:
-        mon = self.game.monitor
-        cur, nxt = self.game.state(self.game.nodes[a].sid), self.game.state(self.game.nodes[b].sid)
+        game = self.game
+        if self.kept["guarantee"] >= _MAX_RECORDS:
+            keys = game.sys_keys
+            for i in failed:
+                self.by_clause[keys[i]] = self.by_clause.get(keys[i], 0) + 1
+            self.guarantee += len(failed)
+            return
+        mon = game.monitor
+        cur, nxt = game.state(game.nodes[a].sid), game.state(game.nodes[b].sid)
         for i in failed:
             self.add(mon.sys_safety[i].violation(cur, nxt, step, float(step), self.broken))
 
@@ -540,6 +638,8 @@ def _fault_step(game: AbstractGame, nid: int, targets: tuple[int, ...], pick: fl
         ControllerError: The controller refuses the faulty input.
     """
     node = game.nodes[nid]
+    if not targets:
+        return None
     start = int(pick * len(targets))
     for k in range(len(targets)):
         moves = game.fault_inputs(node.sid, targets[(start + k) % len(targets)])
@@ -581,9 +681,9 @@ def run_abstract_episode(spec_or_game: Spec | AbstractGame, strategy: Any = None
     initial = game.initial_nodes()
     nid, init_failed, _ = initial[int(rng.integers(len(initial)))]
     u = rng.random(steps).tolist()
-    targets: tuple[int, ...] = ()
-    if faults is not None and faults.probability > 0:
-        targets = faults.select(game.monitor.env_safety)
+    rules: list[tuple[float, tuple[int, ...]]] = []
+    if faults is not None and faults.total > 0:
+        rules = faults.targets(game.monitor.env_safety)
         fu = rng.random(steps).tolist()
         fpick = rng.random(steps).tolist()
         fmove = rng.random(steps).tolist()
@@ -602,7 +702,8 @@ def run_abstract_episode(spec_or_game: Spec | AbstractGame, strategy: Any = None
     for k in range(steps):
         node = nodes[nid]
         info = None
-        if targets and fu[k] < faults.probability:  # type: ignore[union-attr]
+        if rules and fu[k] < rules[-1][0]:
+            targets = next(t for acc, t in rules if fu[k] < acc)
             try:
                 info = _fault_step(game, nid, targets, fpick[k], fmove[k], tally, k + 1)
             except ControllerError as e:

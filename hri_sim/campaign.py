@@ -1,0 +1,620 @@
+"""Campaigns: many seeded episodes (abstract or physics), in parallel, with a table of findings.
+
+The unit of work is the pure, picklable call :func:`run_episode_task` ``(EpisodeTask) ->
+EpisodeResult``: a task names the scenario file, the seed, the mode and the controller, and the
+result carries only plain data. Each worker process builds what the tasks need once (scenario,
+game, synthesized strategy, abstract-game caches) and keeps it for the tasks that follow, so the
+same function runs unchanged on a local process pool (here), on Ray (``ray.remote`` around
+it) or on Dask (``client.map``). Seeds come from one ``numpy.random.SeedSequence``; results are
+gathered in seed order, so the same campaign gives the same summary whatever the number of
+workers (only the timing fields differ).
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "CONTROLLERS",
+    "CampaignError",
+    "CampaignSummary",
+    "EpisodeResult",
+    "EpisodeTask",
+    "derive_seeds",
+    "replay_command",
+    "run_campaign",
+    "run_episode_task",
+    "summarize",
+]
+
+CONTROLLERS = ("synthesized", "naive")
+_SPEC_SUFFIXES = (".structuredslugs", ".slugsin")
+_MAX_FAILURES = 20
+TIMING_FIELDS = ("wall_seconds", "episodes_per_second", "workers")
+"""Summary fields that depend on the machine, not on the campaign (left out of comparisons)."""
+
+
+class CampaignError(ValueError):
+    """A campaign cannot run (bad scenario, unknown controller, unrealizable game...)."""
+
+
+# --------------------------------------------------------------------------- tasks and results
+
+
+@dataclass(frozen=True)
+class EpisodeTask:
+    """One episode to run: everything a worker needs, as plain data.
+
+    Attributes:
+        scenario: Path of the scenario TOML (or, abstract mode only, of a spec file).
+        seed: The episode's seed.
+        index: Position of the episode in its campaign.
+        abstract: Play the spec-level game instead of physics.
+        controller: ``"synthesized"`` or ``"naive"``.
+        duration: Simulated seconds (None: the scenario's ``[episode] duration``).
+        faults: Abstract mode: inject faults (None: the scenario's ``[faults] enabled``).
+    """
+
+    scenario: str
+    seed: int
+    index: int = 0
+    abstract: bool = True
+    controller: str = "synthesized"
+    duration: float | None = None
+    faults: bool | None = None
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """The findings of one episode, physics or abstract (plain data).
+
+    Attributes:
+        index: Position in the campaign.
+        seed: The episode's seed.
+        mode: ``"abstract"`` or ``"physics"``.
+        controller: The controller's name.
+        steps: Spec steps played.
+        sim_seconds: Simulated time (abstract: steps times t_d).
+        end: How the episode ended (``"completed"``, ``"environment deadlock"``, ...).
+        guarantee_violations: Number of guarantee violations.
+        assumption_violations: Number of assumption violations.
+        by_clause: ``(clause key, count)`` pairs.
+        records: The first violation records (dicts as :meth:`Violation.to_dict`).
+        deliveries: Completed delivery cycles (goal hits of GF(RS=0 & HF)).
+        backlog_min_percent: Lowest backlog seen, percent (None when unknown).
+        backlog_max_percent: Highest backlog seen, percent (None when unknown).
+        max_goal_gap: Longest run of steps without the goal (abstract mode; None otherwise).
+    """
+
+    index: int
+    seed: int
+    mode: str
+    controller: str
+    steps: int
+    sim_seconds: float
+    end: str
+    guarantee_violations: int
+    assumption_violations: int
+    by_clause: tuple[tuple[str, int], ...] = ()
+    records: tuple[dict[str, Any], ...] = ()
+    deliveries: int = 0
+    backlog_min_percent: float | None = None
+    backlog_max_percent: float | None = None
+    max_goal_gap: int | None = None
+
+    def first(self, kind: str = "guarantee") -> dict[str, Any] | None:
+        """The first violation record of a kind, if any."""
+        return next((r for r in self.records if r.get("kind") == kind), None)
+
+
+def derive_seeds(seed: int, n: int) -> list[int]:
+    """`n` episode seeds from one campaign seed (``SeedSequence(seed).spawn(n)``, 32 bits each).
+
+    Raises:
+        CampaignError: A negative seed or count.
+    """
+    if seed < 0 or n < 0:
+        raise CampaignError(f"seed and episode count must be >= 0, got {seed} and {n}")
+    return [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(n)]
+
+
+def replay_command(scenario: str, seed: int, controller: str = "synthesized",
+                   abstract: bool = False) -> str:
+    """The command that replays one episode."""
+    ctl = "" if controller == "synthesized" else f" --controller {controller}"
+    if abstract:
+        return f"hri-sim campaign {scenario} --abstract --episode-seed {seed}{ctl}"
+    return f"hri-sim run {scenario} --seed {seed}{ctl}"
+
+
+# --------------------------------------------------------------------------- per-process context
+
+
+@dataclass
+class _Context:
+    """What a worker builds once per (scenario, mode, controller)."""
+
+    scenario: Any
+    spec: Any
+    t_d: float
+    levels: int | None
+    duration: float
+    game: Any = None
+    faults: Any = None
+
+
+_CONTEXTS: dict[tuple[str, bool, str], _Context] = {}
+
+
+def _load_scenario(path: str) -> Any:
+    from hri_sim import scenario as scenario_mod
+
+    try:
+        return scenario_mod.load(path)
+    except scenario_mod.ScenarioError as e:
+        raise CampaignError(str(e)) from None
+
+
+def _load_spec_file(path: str) -> Any:
+    from synthesis import parser
+
+    try:
+        return parser.parse_file(path)
+    except parser.SpecSyntaxError as e:
+        raise CampaignError(str(e)) from None
+    except OSError as e:
+        raise CampaignError(f"{path}: cannot read spec: {e.strerror or e}") from None
+
+
+def _synthesized(spec: Any) -> tuple[Any, Any]:
+    """(pure controller, solution or None) for the synthesized strategy of `spec`."""
+    from hri_sim.abstract import synthesized_controller
+
+    try:
+        return synthesized_controller(spec)
+    except ValueError as e:
+        raise CampaignError(str(e)) from None
+
+
+def _faults_for(scenario: Any) -> Any:
+    """The abstract-game fault rules matching a scenario's ``[faults]`` table (None if off)."""
+    from hri_sim.abstract import Faults
+
+    f = getattr(scenario, "faults", None)
+    if f is None or not f.enabled:
+        return None
+    speed = float(f.worker_speedup)
+    rules = (
+        (r"d2\b", float(f.long_block_prob)),
+        (r"d1\b", float(f.intrude_target_prob)),
+        (r"d4\b.*S part", float(f.double_failure_prob)),
+        (r"d6\b|d7\b|d8\b", 1.0 - 1.0 / speed if speed > 1.0 else 0.0),
+    )
+    return Faults(tuple(r for r in rules if r[1] > 0)) if any(p > 0 for _, p in rules) else None
+
+
+def _abstract_context(path: str, controller: str) -> _Context:
+    from hri_sim.abstract import AbstractGame
+    from hri_sim.monitors import default_response_bound
+
+    if path.endswith(_SPEC_SUFFIXES):
+        spec, scenario, t_d, levels, duration = _load_spec_file(path), None, 10.0, None, 2000.0
+    else:
+        from hri_sim.task_spec import generate
+
+        scenario = _load_scenario(path)
+        spec = generate(scenario.game)
+        t_d, levels = scenario.timing.t_d, scenario.game.levels
+        duration = scenario.episode.duration
+    if levels is None and "BL" in spec.input_names:
+        levels = spec.var("BL").hi
+    pure, solution = _synthesized(spec) if controller == "synthesized" else (None, None)
+    if controller == "naive":
+        from hri_sim.naive import NaiveController
+
+        try:
+            pure = NaiveController.for_spec(spec).pure()
+        except ValueError as e:
+            raise CampaignError(str(e)) from None
+        solution = _solution_or_none(spec)
+    bound = default_response_bound(spec, solution)
+    game = AbstractGame(spec, pure, response_bound=bound)
+    return _Context(scenario, spec, t_d, levels, duration, game, _faults_for(scenario))
+
+
+def _solution_or_none(spec: Any) -> Any:
+    """The solver's solution (for the response bound), or None when the solver is missing."""
+    try:
+        from synthesis.fixpoint import solve
+        from synthesis.game import compile_spec
+    except ImportError:
+        return None
+    return solve(compile_spec(spec))
+
+
+def _context(task: EpisodeTask) -> _Context:
+    key = (task.scenario, task.abstract, task.controller)
+    ctx = _CONTEXTS.get(key)
+    if ctx is None:
+        if task.controller not in CONTROLLERS:
+            raise CampaignError(f"unknown controller {task.controller!r} "
+                                f"(choose {', '.join(CONTROLLERS)})")
+        if task.abstract:
+            ctx = _abstract_context(task.scenario, task.controller)
+        else:
+            if task.scenario.endswith(_SPEC_SUFFIXES):
+                raise CampaignError(f"{task.scenario}: physics episodes need a scenario .toml "
+                                    "(use --abstract to play a spec file)")
+            sc = _load_scenario(task.scenario)
+            ctx = _Context(sc, None, sc.timing.t_d, sc.game.levels, sc.episode.duration)
+        _CONTEXTS[key] = ctx
+    return ctx
+
+
+# --------------------------------------------------------------------------- one episode
+
+
+def run_episode_task(task: EpisodeTask) -> EpisodeResult:
+    """Runs one episode: the pure, picklable unit of a campaign.
+
+    Args:
+        task: What to run.
+
+    Returns:
+        Its findings. The same task always gives the same result.
+
+    Raises:
+        CampaignError: The scenario or controller cannot be used.
+    """
+    ctx = _context(task)
+    duration = ctx.duration if task.duration is None else task.duration
+    if task.abstract:
+        return _abstract_result(task, ctx, duration)
+    return _physics_result(task, ctx, duration)
+
+
+def _percent(units: int | None, levels: int | None) -> float | None:
+    if units is None or not levels:
+        return None
+    return 100.0 * units / levels
+
+
+def _abstract_result(task: EpisodeTask, ctx: _Context, duration: float) -> EpisodeResult:
+    from hri_sim.abstract import run_abstract_episode
+
+    steps = max(1, math.ceil(duration / ctx.t_d - 1e-9))
+    faults = ctx.faults if task.faults is None else (ctx.faults if task.faults else None)
+    if task.faults and ctx.faults is None:
+        from hri_sim.abstract import Faults
+
+        faults = Faults()
+    ep = run_abstract_episode(ctx.game, seed=task.seed, steps=steps, faults=faults)
+    return EpisodeResult(
+        index=task.index, seed=task.seed, mode="abstract", controller=task.controller,
+        steps=ep.steps, sim_seconds=ep.steps * ctx.t_d, end=ep.end,
+        guarantee_violations=ep.guarantee_violations,
+        assumption_violations=ep.assumption_violations, by_clause=ep.by_clause,
+        records=tuple(_scale_time(v.to_dict(), ctx.t_d) for v in ep.records),
+        deliveries=ep.goal_hits, backlog_min_percent=_percent(ep.track_min, ctx.levels),
+        backlog_max_percent=_percent(ep.track_max, ctx.levels), max_goal_gap=ep.max_goal_gap)
+
+
+def _scale_time(record: dict[str, Any], t_d: float) -> dict[str, Any]:
+    return {**record, "time": record["step"] * t_d}
+
+
+def _record_dict(r: Any) -> dict[str, Any]:
+    if hasattr(r, "to_dict"):
+        return dict(r.to_dict())
+    if isinstance(r, Mapping):
+        return dict(r)
+    return asdict(r) if hasattr(r, "__dataclass_fields__") else {"text": str(r)}
+
+
+def _key_of(r: Mapping[str, Any]) -> str:
+    kind, label, line = r.get("kind", "?"), r.get("label") or r.get("formula", "?"), r.get("line")
+    return f"{kind}: {label} (line {line})" if line else f"{kind}: {label}"
+
+
+def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> EpisodeResult:
+    try:
+        from hri_sim.episode import run_episode
+    except ImportError as e:
+        raise CampaignError(f"physics episodes need hri_sim.episode ({e})") from None
+    s = run_episode(ctx.scenario, seed=task.seed, duration=duration, controller=task.controller)
+    g = [_record_dict(r) for r in getattr(s, "guarantee_violations", ())]
+    a = [_record_dict(r) for r in getattr(s, "assumption_violations", ())]
+    counts: dict[str, int] = {}
+    for r in (*g, *a):
+        counts[_key_of(r)] = counts.get(_key_of(r), 0) + 1
+    return EpisodeResult(
+        index=task.index, seed=task.seed, mode="physics", controller=task.controller,
+        steps=int(getattr(s, "spec_steps", 0)), sim_seconds=float(getattr(s, "sim_seconds", 0.0)),
+        end=str(getattr(s, "end", "completed")), guarantee_violations=len(g),
+        assumption_violations=len(a), by_clause=tuple(sorted(counts.items())),
+        records=tuple(g[:10] + a[:10]), deliveries=int(getattr(s, "deliveries", 0)),
+        backlog_min_percent=getattr(s, "backlog_min_percent", None),
+        backlog_max_percent=getattr(s, "backlog_max_percent", None))
+
+
+def run_chunk(tasks: Sequence[EpisodeTask]) -> list[EpisodeResult]:
+    """Runs several tasks in one call (fewer round trips to a worker process)."""
+    return [run_episode_task(t) for t in tasks]
+
+
+# --------------------------------------------------------------------------- the campaign
+
+
+@dataclass(frozen=True)
+class CampaignSummary:
+    """Aggregated findings of a campaign (``to_dict`` is the ``--summary`` JSON).
+
+    Attributes:
+        scenario, mode, controller, seed: What ran.
+        episodes: Number of episodes.
+        workers: Worker processes used.
+        wall_seconds: Wall time of the whole campaign, s.
+        episodes_per_second: ``episodes / wall_seconds``.
+        guarantee_violations: Total over all episodes.
+        assumption_violations: Total over all episodes.
+        episodes_with_guarantee_violation: Episodes with at least one.
+        episodes_with_assumption_violation: Episodes with at least one.
+        failing_seeds: Seeds of the episodes with a guarantee violation, in campaign order.
+        assumption_seeds: Seeds of the episodes with an assumption violation.
+        by_formula: ``{clause key: {"count": n, "episodes": m}}``.
+        first_failures: For the first failing episodes: seed, first violation, replay command.
+        backlog_min_percent, backlog_max_percent: Worst backlog over all episodes.
+        deliveries: Completed delivery cycles over all episodes.
+        deliveries_per_hour: Per simulated hour.
+        spec_steps: Spec steps over all episodes.
+        sim_seconds: Simulated time over all episodes.
+        ends: ``{end reason: episodes}``.
+        max_goal_gap: Abstract mode: longest run of steps without the goal in any episode.
+        seeds: All episode seeds, in order.
+    """
+
+    scenario: str
+    mode: str
+    controller: str
+    seed: int
+    episodes: int
+    workers: int
+    wall_seconds: float
+    episodes_per_second: float
+    guarantee_violations: int
+    assumption_violations: int
+    episodes_with_guarantee_violation: int
+    episodes_with_assumption_violation: int
+    failing_seeds: tuple[int, ...]
+    assumption_seeds: tuple[int, ...]
+    by_formula: dict[str, dict[str, int]]
+    first_failures: tuple[dict[str, Any], ...]
+    backlog_min_percent: float | None
+    backlog_max_percent: float | None
+    deliveries: int
+    deliveries_per_hour: float
+    spec_steps: int
+    sim_seconds: float
+    ends: dict[str, int]
+    max_goal_gap: int | None
+    seeds: tuple[int, ...] = field(repr=False, default=())
+
+    def to_dict(self, timing: bool = True) -> dict[str, Any]:
+        """JSON-ready dictionary; ``timing=False`` drops the machine-dependent fields."""
+        d = asdict(self)
+        d["failing_seeds"] = list(self.failing_seeds)
+        d["assumption_seeds"] = list(self.assumption_seeds)
+        d["seeds"] = list(self.seeds)
+        d["first_failures"] = list(self.first_failures)
+        if not timing:
+            for k in TIMING_FIELDS:
+                d.pop(k, None)
+        return d
+
+
+def summarize(results: Sequence[EpisodeResult], *, scenario: str, seed: int, workers: int,
+              wall_seconds: float, abstract: bool, controller: str) -> CampaignSummary:
+    """Aggregates episode results (in campaign order) into a :class:`CampaignSummary`."""
+    by: dict[str, dict[str, int]] = {}
+    ends: dict[str, int] = {}
+    for r in results:
+        for key, n in r.by_clause:
+            entry = by.setdefault(key, {"count": 0, "episodes": 0})
+            entry["count"] += n
+            entry["episodes"] += 1
+        reason = r.end.split(":")[0]
+        ends[reason] = ends.get(reason, 0) + 1
+    failing = [r for r in results if r.guarantee_violations]
+    mins = [r.backlog_min_percent for r in results if r.backlog_min_percent is not None]
+    maxs = [r.backlog_max_percent for r in results if r.backlog_max_percent is not None]
+    gaps = [r.max_goal_gap for r in results if r.max_goal_gap is not None]
+    sim = sum(r.sim_seconds for r in results)
+    deliveries = sum(r.deliveries for r in results)
+    return CampaignSummary(
+        scenario=scenario, mode="abstract" if abstract else "physics", controller=controller,
+        seed=seed, episodes=len(results), workers=workers, wall_seconds=wall_seconds,
+        episodes_per_second=len(results) / wall_seconds if wall_seconds > 0 else 0.0,
+        guarantee_violations=sum(r.guarantee_violations for r in results),
+        assumption_violations=sum(r.assumption_violations for r in results),
+        episodes_with_guarantee_violation=len(failing),
+        episodes_with_assumption_violation=sum(1 for r in results if r.assumption_violations),
+        failing_seeds=tuple(r.seed for r in failing),
+        assumption_seeds=tuple(r.seed for r in results if r.assumption_violations),
+        by_formula=dict(sorted(by.items())),
+        first_failures=tuple(_failure_entry(r, scenario, abstract)
+                             for r in failing[:_MAX_FAILURES]),
+        backlog_min_percent=min(mins) if mins else None,
+        backlog_max_percent=max(maxs) if maxs else None,
+        deliveries=deliveries, deliveries_per_hour=3600.0 * deliveries / sim if sim else 0.0,
+        spec_steps=sum(r.steps for r in results), sim_seconds=sim, ends=dict(sorted(ends.items())),
+        max_goal_gap=max(gaps) if gaps else None, seeds=tuple(r.seed for r in results))
+
+
+def _failure_entry(r: EpisodeResult, scenario: str, abstract: bool) -> dict[str, Any]:
+    first = r.first("guarantee") or {}
+    return {"seed": r.seed, "index": r.index, "step": first.get("step"),
+            "time": first.get("time"), "label": first.get("label"),
+            "formula": first.get("formula"), "line": first.get("line"),
+            "values": first.get("values"),
+            "replay": replay_command(scenario, r.seed, r.controller, abstract)}
+
+
+def _chunks(tasks: Sequence[EpisodeTask], size: int) -> list[list[EpisodeTask]]:
+    return [list(tasks[i:i + size]) for i in range(0, len(tasks), size)]
+
+
+def _mp_context() -> Any:
+    """fork where available (workers inherit the parent's built context), else spawn."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+
+
+def _progress(total: int, enabled: bool) -> Any:
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return _StderrBar(total, enabled)
+    return tqdm(total=total, file=sys.stderr, disable=not enabled, unit="ep",
+                dynamic_ncols=True, leave=False)
+
+
+@dataclass
+class _StderrBar:
+    """A minimal progress bar on stderr (used when tqdm is not installed)."""
+
+    total: int
+    enabled: bool
+    done: int = 0
+
+    def update(self, n: int) -> None:
+        self.done += n
+        if self.enabled:
+            width = 30
+            filled = width * self.done // max(1, self.total)
+            sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] "
+                             f"{self.done}/{self.total}")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def run_campaign(scenario: str | Path, episodes: int, *, seed: int = 0, workers: int | None = None,
+                 abstract: bool = False, controller: str = "synthesized",
+                 duration: float | None = None, faults: bool | None = None,
+                 progress: bool = False, chunk_size: int | None = None,
+                 seeds: Iterable[int] | None = None,
+                 on_result: Callable[[EpisodeResult], None] | None = None) -> tuple[
+                     CampaignSummary, list[EpisodeResult]]:
+    """Runs a campaign of seeded episodes.
+
+    Args:
+        scenario: Scenario TOML (or a spec file, abstract mode only).
+        episodes: Number of episodes (ignored when `seeds` is given).
+        seed: Campaign seed; episode seeds are :func:`derive_seeds` ``(seed, episodes)``.
+        workers: Worker processes (default: the CPU count); 1 runs in this process.
+        abstract: Play the spec-level game instead of physics.
+        controller: ``"synthesized"`` or ``"naive"``.
+        duration: Simulated seconds per episode (default: the scenario's).
+        faults: Abstract mode: force fault injection on/off (default: the scenario's).
+        progress: Show a progress bar on stderr.
+        chunk_size: Episodes per task sent to a worker (default: about 8 chunks per worker
+            in abstract mode, 1 in physics).
+        seeds: Explicit episode seeds instead of derived ones.
+        on_result: Called with each result as it arrives (any order).
+
+    Returns:
+        The summary and the per-episode results in campaign order.
+
+    Raises:
+        CampaignError: Bad arguments, scenario or controller.
+    """
+    path = str(scenario)
+    if controller not in CONTROLLERS:
+        raise CampaignError(f"unknown controller {controller!r} (choose {', '.join(CONTROLLERS)})")
+    if duration is not None and duration <= 0:
+        raise CampaignError(f"duration must be > 0 seconds, got {duration}")
+    seed_list = list(seeds) if seeds is not None else derive_seeds(seed, episodes)
+    n_workers = max(1, min(workers or os.cpu_count() or 1, max(1, len(seed_list))))
+    tasks = [EpisodeTask(path, s, i, abstract, controller, duration, faults)
+             for i, s in enumerate(seed_list)]
+    if tasks:
+        _context(tasks[0])  # fail early in this process; forked workers inherit it
+    size = chunk_size or (max(1, len(tasks) // (8 * n_workers)) if abstract else 1)
+    bar = _progress(len(tasks), progress)
+    results: list[EpisodeResult | None] = [None] * len(tasks)
+    start = time.perf_counter()
+    try:
+        for batch in _execute(_chunks(tasks, size), n_workers):
+            for r in batch:
+                results[r.index] = r
+                if on_result is not None:
+                    on_result(r)
+            bar.update(len(batch))
+    finally:
+        bar.close()
+    wall = time.perf_counter() - start
+    done = [r for r in results if r is not None]
+    summary = summarize(done, scenario=path, seed=seed, workers=n_workers, wall_seconds=wall,
+                        abstract=abstract, controller=controller)
+    return summary, done
+
+
+def _execute(chunks: list[list[EpisodeTask]], workers: int) -> Iterable[list[EpisodeResult]]:
+    if workers == 1:
+        for c in chunks:
+            yield run_chunk(c)
+        return
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context()) as pool:
+        futures = [pool.submit(run_chunk, c) for c in chunks]
+        for f in as_completed(futures):
+            yield f.result()
+
+
+# --------------------------------------------------------------------------- printing
+
+
+def format_table(summary: CampaignSummary) -> str:
+    """The human report: findings by formula, worst backlog, throughput."""
+    s = summary
+    lines = [
+        f"campaign {s.scenario}: {s.episodes} {s.mode} episodes, controller {s.controller}, "
+        f"seed {s.seed}, {s.workers} worker(s)",
+        f"  {s.wall_seconds:.2f} s wall, {s.episodes_per_second:.1f} episodes/s, "
+        f"{s.spec_steps} spec steps, {s.sim_seconds / 3600.0:.1f} simulated hours",
+        f"  guarantee violations: {s.guarantee_violations} in "
+        f"{s.episodes_with_guarantee_violation} episode(s); assumption violations: "
+        f"{s.assumption_violations} in {s.episodes_with_assumption_violation} episode(s)",
+    ]
+    if s.by_formula:
+        width = max(len(k) for k in s.by_formula)
+        lines.append(f"  {'violated formula'.ljust(width)}  {'count':>8}  {'episodes':>8}")
+        for key, e in s.by_formula.items():
+            lines.append(f"  {key.ljust(width)}  {e['count']:>8}  {e['episodes']:>8}")
+    else:
+        lines.append("  no violations found")
+    lo, hi = s.backlog_min_percent, s.backlog_max_percent
+    if lo is not None and hi is not None:
+        lines.append(f"  backlog: min {lo:.1f} %, max {hi:.1f} %")
+    lines.append(f"  throughput: {s.deliveries} deliveries, "
+                 f"{s.deliveries / max(1, s.episodes):.2f} per episode, "
+                 f"{s.deliveries_per_hour:.1f} per simulated hour")
+    if s.max_goal_gap is not None:
+        lines.append(f"  longest wait for the goal: {s.max_goal_gap} steps")
+    lines.append("  episode ends: " + ", ".join(f"{k} {v}" for k, v in s.ends.items()))
+    for f in s.first_failures[:5]:
+        lines.append(f"  FAIL seed {f['seed']} step {f['step']}: {f['label']}: {f['formula']}"
+                     f"  -> replay: {f['replay']}")
+    return "\n".join(lines)

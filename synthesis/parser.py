@@ -58,6 +58,7 @@ from synthesis.spec import (
 __all__ = [
     "SpecSyntaxError",
     "detect_format",
+    "format_formula",
     "format_structured",
     "parse_file",
     "parse_formula",
@@ -693,10 +694,13 @@ def _parse_infix(ln: _Line, spec: Spec, path: str) -> tuple[Expr, list[_Ref]]:
 def _parse_structured_line(ln: _Line, spec: Spec, path: str) -> tuple[Expr, list[_Ref]]:
     """A clause line: Slugs prefix notation if it is a valid one, infix otherwise."""
     refs: list[_Ref] = []
+    tokens = _prefix_tokens(ln, cut_comment=True)
     try:
-        return _parse_prefix(_prefix_tokens(ln, cut_comment=True), len(ln.raw) + 1,
+        return _parse_prefix(tokens, len(ln.raw) + 1,
                              _prefix_resolver(spec, refs, strict=False)), refs
-    except _NotPrefix:
+    except _NotPrefix as e:
+        if any(t == "$" for t, _ in tokens):  # Slugs passes '$' lines on as prefix formulas
+            raise SpecSyntaxError(path, ln.number, e.col, e.message) from None
         return _parse_infix(ln, spec, path)
 
 
@@ -796,14 +800,17 @@ def detect_format(text: str, path: str | Path = "") -> Format:
         return "slugsin"
     if suffix in _STRUCTURED_SUFFIXES:
         return "structured"
-    try:
-        layout = _layout(_split_lines(_strip_bom(text), str(path)), str(path))
-    except SpecSyntaxError:
-        return "structured"
-    if any(":" in ln.content for lines in layout.decls.values() for ln in lines):
-        return "structured"
-    clause_lines = [ln for lines in layout.clauses.values() for ln, _ in lines]
-    return "slugsin" if all(_lenient_prefix_ok(ln) for ln in clause_lines) else "structured"
+    in_formulas = False
+    for raw in _strip_bom(text).split("\n"):
+        ln = _Line(0, raw)
+        content = ln.content
+        if not content or content.startswith("#"):
+            continue
+        if content.startswith("["):
+            in_formulas = _header_of(content) in _HEADER_TO_SECTION
+        elif (":" in content) if not in_formulas else not _lenient_prefix_ok(ln):
+            return "structured"
+    return "slugsin"
 
 
 def parse_file(path: str | Path) -> Spec:
@@ -837,60 +844,125 @@ def _decode(data: bytes, path: str) -> str:
 
 # =========================================================================== writer
 
-_BIN_SPELLING = {"&": "&", "|": "|", "^": "^", "->": "->", "<->": "<->"}
 _FLAT_OPS = frozenset({"&", "|", "^"})
 
 
-def _left_chain(e: BinOp) -> list[Expr]:
-    """Operands of a left-nested chain of one associative operator (iteratively)."""
+def _fmt_var(e: Var) -> str:
+    if not _NAME_RE.fullmatch(e.name) or e.name in _KEYWORDS:
+        raise ValueError(f"variable name {e.name!r} cannot be written in structured format")
+    return e.name + ("'" if e.primed else "")
+
+
+def _left_chain(e: Expr) -> list[Expr]:
+    """Operands of a left-nested chain of one operator (``+`` or one of & | ^), iteratively."""
     parts: list[Expr] = []
-    node: Expr = e
-    while isinstance(node, BinOp) and node.op == e.op:
-        parts.append(node.right)
-        node = node.left
+    node = e
+    while type(node) is type(e) and getattr(node, "op", None) == getattr(e, "op", None):
+        parts.append(node.right)  # type: ignore[union-attr]
+        node = node.left  # type: ignore[union-attr]
     parts.append(node)
     return parts[::-1]
 
 
-def _add_chain(e: Add) -> list[Expr]:
-    """Operands of a left-nested chain of additions."""
-    parts: list[Expr] = []
-    node: Expr = e
-    while isinstance(node, Add):
-        parts.append(node.right)
-        node = node.left
-    parts.append(node)
-    return parts[::-1]
-
-
-def _fmt(e: Expr) -> str:
-    """Formats a subformula fully parenthesized (left chains of & | ^ + kept flat)."""
-    if isinstance(e, BoolConst):
-        return "TRUE" if e.value else "FALSE"
+def _fmt_term(e: Expr) -> str:
+    """An integer term: sums print flat (never starting with a parenthesis, as Slugs wants)."""
     if isinstance(e, IntConst):
         return str(e.value)
     if isinstance(e, Var):
-        if not _NAME_RE.fullmatch(e.name) or e.name in _KEYWORDS:
-            raise ValueError(f"variable name {e.name!r} cannot be written in structured format")
-        return e.name + ("'" if e.primed else "")
+        return _fmt_var(e)
+    if isinstance(e, Add):
+        return " + ".join(f"({_fmt_term(p)})" if isinstance(p, Add) else _fmt_term(p)
+                          for p in _left_chain(e))
+    raise ValueError(f"not an integer term: {e!r}")
+
+
+def _fmt(e: Expr) -> str:
+    """A formula, fully parenthesized (left chains of & | ^ printed flat)."""
+    if isinstance(e, BoolConst):
+        return "TRUE" if e.value else "FALSE"
+    if isinstance(e, Var):
+        return _fmt_var(e)
     if isinstance(e, Not):
         return "!" + _fmt(e.arg)
-    if isinstance(e, Add):
-        return "(" + " + ".join(_fmt(p) for p in _add_chain(e)) + ")"
     if isinstance(e, Compare):
-        return f"({_fmt(e.left)} {e.op} {_fmt(e.right)})"
+        return f"({_fmt_term(e.left)} {e.op} {_fmt_term(e.right)})"
     if isinstance(e, BinOp):
         parts = _left_chain(e) if e.op in _FLAT_OPS else [e.left, e.right]
-        return "(" + f" {_BIN_SPELLING[e.op]} ".join(_fmt(p) for p in parts) + ")"
-    raise ValueError(f"not an expression: {e!r}")
+        return "(" + f" {e.op} ".join(_fmt(p) for p in parts) + ")"
+    raise ValueError(f"not a formula: {e!r}")
+
+
+def _children(e: Expr) -> tuple[Expr, ...]:
+    if isinstance(e, Not):
+        return (e.arg,)
+    if isinstance(e, BinOp | Compare | Add):
+        return (e.left, e.right)
+    return ()
+
+
+def _shared(e: Expr) -> tuple[set[int], bool]:
+    """Ids of composite nodes reached more than once, and whether `e` is prefix-writable."""
+    count: dict[int, int] = {}
+    prefix_ok = True
+    stack = [e]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, Compare | Add | IntConst) or (isinstance(n, BinOp)
+                                                        and n.op not in _FLAT_OPS):
+            prefix_ok = False
+        if isinstance(n, Not | BinOp | Compare | Add):
+            count[id(n)] = count.get(id(n), 0) + 1
+            if count[id(n)] == 1:
+                stack.extend(_children(n))
+    return {k for k, c in count.items() if c > 1}, prefix_ok
+
+
+def _prefix_node(n: Expr, text: dict[int, str]) -> str:
+    if isinstance(n, Var):
+        return _fmt_var(n)
+    if isinstance(n, BoolConst):
+        return "1" if n.value else "0"
+    if isinstance(n, Not):
+        return "! " + text[id(n.arg)]
+    if not isinstance(n, BinOp):
+        raise ValueError(f"not a Boolean formula: {n!r}")
+    return f"{n.op} {text[id(n.left)]} {text[id(n.right)]}"
+
+
+def _format_prefix_dag(e: Expr, shared: set[int]) -> str:
+    """A Boolean DAG as one Slugs prefix line with a ``$`` buffer holding the shared nodes."""
+    text: dict[int, str] = {}
+    entries: list[str] = []
+    stack: list[tuple[Expr, bool]] = [(e, False)]
+    while stack:
+        n, children_done = stack.pop()
+        if id(n) in text:
+            continue
+        if not children_done:
+            stack.append((n, True))
+            stack.extend((c, False) for c in _children(n) if id(c) not in text)
+            continue
+        t = _prefix_node(n, text)
+        if id(n) in shared:
+            entries.append(t)
+            t = f"? {len(entries) - 1}"
+        text[id(n)] = t
+    entries.append(text[id(e)])
+    return f"$ {len(entries)} " + " ".join(entries)
 
 
 def format_formula(e: Expr) -> str:
-    """One formula in structured syntax (outermost parentheses dropped)."""
+    """One formula in structured syntax (outermost parentheses dropped).
+
+    A purely Boolean formula with shared subformulas (a DAG, e.g. from ``.slugsin`` memory
+    buffers) is written as a Slugs prefix line with a ``$`` buffer, which keeps its size
+    linear; other formulas are printed as trees.
+    """
+    shared, prefix_ok = _shared(e)
+    if shared and prefix_ok:
+        return _format_prefix_dag(e, shared)
     text = _fmt(e)
-    if text.startswith("(") and _outer_parens_match(text):
-        return text[1:-1]
-    return text
+    return text[1:-1] if text.startswith("(") and _outer_parens_match(text) else text
 
 
 def _outer_parens_match(text: str) -> bool:
@@ -904,24 +976,20 @@ def _outer_parens_match(text: str) -> bool:
     return False
 
 
-def _label_line(label: str) -> str:
-    """A clause label as one comment line (newlines folded into spaces)."""
-    return "# " + " ".join(label.split())
-
-
 def _section_lines(clauses: tuple[Clause, ...]) -> Iterator[str]:
     for c in clauses:
         if c.label.strip():
-            yield _label_line(c.label)
+            yield "# " + " ".join(c.label.split())
         yield format_formula(c.expr)
 
 
 def format_structured(spec: Spec) -> str:
     """Prints `spec` in Slugs' structured format (readable by Slugs and by this parser).
 
-    Formulas are fully parenthesized with ASCII spellings (left chains of ``&``, ``|``, ``^``
-    and ``+`` are printed flat, which reads back identically since all group from the left);
-    clause labels become ``# label`` comment lines directly above their clause.
+    Formulas are fully parenthesized with ASCII spellings; left chains of ``&``, ``|``, ``^``
+    and ``+`` print flat, which reads back identically since all group from the left. Clause
+    labels become ``# label`` comment lines directly above their clause (whitespace runs in a
+    label are folded to single spaces).
 
     Raises:
         ValueError: A variable name or expression that the format cannot express.
@@ -929,7 +997,9 @@ def format_structured(spec: Spec) -> str:
     out: list[str] = []
     for header, group in (("[INPUT]", spec.env_vars), ("[OUTPUT]", spec.sys_vars)):
         out.append(header)
-        out.extend(v.declaration() for v in group)
+        for v in group:
+            _fmt_var(Var(v.name))
+            out.append(v.declaration())
         out.append("")
     for section in SECTIONS:
         out.append(f"[{SLUGS_HEADER[section]}]")

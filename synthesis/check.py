@@ -44,15 +44,17 @@ from synthesis.spec import (
 )
 
 __all__ = [
+    "Enumerator",
     "Machine",
     "StrategyFormatError",
     "VerifyResult",
     "compile_clauses",
-    "Enumerator",
     "legal_assignments",
     "load_machine",
     "slugs_bit_names",
     "verify",
+    "verify_counter",
+    "verify_file",
 ]
 
 Value = int | bool
@@ -259,14 +261,17 @@ class Enumerator:
         self._vars = [(v.name, tuple(v.values())) for v in variables]
         self._primed = primed
 
-    def run(self, cur: Mapping[str, Value]) -> Iterator[State]:
+    def run(self, cur: Mapping[str, Value],
+            fixed: Mapping[str, Value] | None = None) -> Iterator[State]:
         """Yields every satisfying valuation (dict name -> value), in lexicographic order.
 
         Args:
             cur: Values of the references that are not being assigned (the current state when
                 assigning primed variables).
+            fixed: With primed assignment, values of other primed references (e.g. the next
+                inputs when enumerating the system's answers).
         """
-        assign: dict[str, Value] = {}
+        assign: dict[str, Value] = dict(fixed or {})
         if self._primed:
             c_view, n_view = cur, assign
         else:
@@ -654,3 +659,142 @@ def verify_file(spec: Spec, path: str | Path, *, robotics: bool = False) -> Veri
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise StrategyFormatError(f"{path}: cannot read strategy: {exc}") from None
     return verify(spec, data, robotics=robotics)
+
+
+# --------------------------------------------------------------------------- counterstrategies
+
+
+def _counter_nodes(spec: Spec, data: Mapping[str, Any]
+                   ) -> tuple[list[State], list[State], list[tuple[int, ...]], list[int]]:
+    if not isinstance(data, Mapping):
+        raise StrategyFormatError("the counterstrategy must be a JSON object")
+    ids, raw = _node_table(data)
+    states, moves, succ = [], [], []
+    for i, node in zip(ids, raw, strict=True):
+        where = f"node {i}"
+        try:
+            st, mv, tr = node["state"], node["env_move"], node["trans"]
+            states.append({v.name: _check_value(v, st[v.name], where) for v in spec.variables})
+            moves.append({v.name: _check_value(v, mv[v.name], where) for v in spec.env_vars})
+        except (KeyError, TypeError) as exc:
+            raise StrategyFormatError(f"{where}: missing {exc}") from None
+        if not isinstance(tr, list) or any(not isinstance(t, int) or not 0 <= t < len(ids)
+                                           for t in tr):
+            raise StrategyFormatError(f"{where}: bad 'trans'")
+        succ.append(tuple(tr))
+    init = data.get("initial")
+    if not isinstance(init, list) or any(not isinstance(t, int) or not 0 <= t < len(ids)
+                                         for t in init):
+        raise StrategyFormatError("'initial' must list node ids")
+    return states, moves, succ, list(init)
+
+
+def _counter_initial(spec: Spec, comp: _Compiled, data: Mapping[str, Any], states: list[State],
+                     init: list[int], robotics: bool) -> VerifyResult | None:
+    env_init, sys_init = comp.checks["env_init"], comp.checks["sys_init"]
+    if robotics:
+        if not init:
+            return VerifyResult(False, "no initial state")
+        for i in init:
+            if env_init(states[i], None) >= 0 or sys_init(states[i], None) >= 0:
+                return VerifyResult(False, f"initial node {i} is not an initial state", i)
+        return None
+    raw = data.get("initial_inputs")
+    if not isinstance(raw, Mapping):
+        raise StrategyFormatError("'initial_inputs' must map inputs to values")
+    x = {v.name: _check_value(v, raw.get(v.name), "initial_inputs") for v in spec.env_vars}
+    k = env_init(x, None)
+    if k >= 0:
+        c = comp.clauses["env_init"][k]
+        return VerifyResult(False, f"initial inputs break {_describe('env_init', c)}", None, c)
+    names = [v.name for v in spec.variables]
+    have = {tuple(states[i][n] for n in names) for i in init}
+    enum = Enumerator(spec.sys_vars, comp.clauses["sys_init"], primed=False)
+    for y in enum.run(x):
+        full = {**x, **y}
+        if tuple(full[n] for n in names) not in have:
+            shown = ", ".join(f"{n}={y[n]}" for n in spec.output_names)
+            return VerifyResult(False, f"no initial node for the system's answer {shown}")
+    return None
+
+
+def verify_counter(spec: Spec, data: Mapping[str, Any], *, robotics: bool = False
+                   ) -> VerifyResult:
+    """Checks that an explicit counterstrategy wins for the environment against every answer.
+
+    The environment's moves must satisfy ENV_INIT and ENV_TRANS; every legal system answer must
+    have a successor (a node with no legal answer is a win); along every infinite play every
+    ENV_LIVENESS line must hold infinitely often and some SYS_LIVENESS line only finitely often.
+
+    Args:
+        spec: The specification.
+        data: A counterstrategy in the JSON form of ``CounterStrategy.to_json()``.
+        robotics: Slugs' robotics semantics for the initial state.
+
+    Raises:
+        StrategyFormatError: The document is not a counterstrategy for this spec.
+    """
+    comp = _Compiled.of(spec)
+    states, moves, succ, init = _counter_nodes(spec, data)
+    bad = _counter_initial(spec, comp, data, states, init, robotics)
+    if bad is not None:
+        return bad
+    env_t, sys_t = comp.checks["env_safety"], comp.checks["sys_safety"]
+    answers = Enumerator(spec.sys_vars, comp.clauses["sys_safety"], primed=True)
+    names = [v.name for v in spec.variables]
+    edges: list[list[tuple[int, int]]] = [[] for _ in states]
+    progs = (*comp.progs["env_prog"], *comp.progs["sys_prog"])
+    order, seen, head = list(dict.fromkeys(init)), set(init), 0
+    while head < len(order):
+        i = order[head]
+        head += 1
+        s, mv = states[i], moves[i]
+        k = env_t(s, mv)
+        if k >= 0:
+            c = comp.clauses["env_safety"][k]
+            return VerifyResult(False, f"node {i}: the environment breaks "
+                                f"{_describe('env_safety', c)}", i, c)
+        targets: dict[tuple[Value, ...], list[int]] = {}
+        for t in succ[i]:
+            targets.setdefault(tuple(states[t][n] for n in names), []).append(t)
+        for y in answers.run(s, mv):
+            full = {**mv, **y}
+            hit = targets.get(tuple(full[n] for n in names))
+            if not hit:
+                shown = ", ".join(f"{n}'={y[n]}" for n in spec.output_names)
+                return VerifyResult(False, f"node {i}: no successor for the answer {shown}", i)
+        for t in succ[i]:
+            if states[t] != {**states[t], **mv} or sys_t(s, states[t]) >= 0:
+                continue
+            mask = sum(1 << b for b, f in enumerate(progs) if f(s, states[t]) < 0)
+            edges[i].append((t, mask))
+            if t not in seen:
+                seen.add(t)
+                order.append(t)
+    return _counter_cycles(comp, order, edges)
+
+
+def _counter_cycles(comp: _Compiled, nodes: list[int], edges: list[list[tuple[int, int]]]
+                    ) -> VerifyResult:
+    n_env = len(comp.clauses["env_prog"])
+    n_sys = len(comp.clauses["sys_prog"])
+    for i, assumption in enumerate(comp.clauses["env_prog"]):
+        adj = {v: [t for t, mk in edges[v] if not mk >> i & 1] for v in nodes}
+        for scc in _sccs(nodes, adj):
+            members = set(scc)
+            if any(t in members for v in scc for t in adj[v]):
+                return VerifyResult(False, f"a cycle through node {min(scc)} never meets "
+                                    f"{_describe('env_prog', assumption)}", min(scc), assumption)
+    adj = {v: [t for t, _ in edges[v]] for v in nodes}
+    all_sys = ((1 << n_sys) - 1) << n_env
+    for scc in _sccs(nodes, adj):
+        members = set(scc)
+        met = 0
+        for v in scc:
+            for t, mk in edges[v]:
+                if t in members:
+                    met |= mk
+        if met & all_sys == all_sys:
+            return VerifyResult(False, f"a cycle through node {min(scc)} meets every "
+                                "SYS_LIVENESS line", min(scc))
+    return VerifyResult(True, f"the environment wins: {len(nodes)} reachable nodes")

@@ -1,0 +1,538 @@
+"""Counterstrategies: the environment's winning strategy for an unrealizable GR(1) spec.
+
+The environment wins exactly outside the system's winning region. Negating Slugs' transition-based
+fixpoint gives the dual (co-GR(1), a Rabin condition) fixpoint
+
+    Zb = mu Zb. OR_j nu Yb. AND_i mu Xb. epre((!G_j | Zb') & Yb' & (A_i | Xb'))
+
+with the environment-controllable predecessor (Mealy: the environment moves first, then every
+legal system answer must land in the target)
+
+    epre(T) = exists x'. rho_e & forall y'. (rho_s -> T)
+
+(Bloem et al., JCSS 78(3), 2012, section 5.3; Konighofer, Hofferek and Bloem, "Debugging formal
+specifications using simple counterstrategies", FMCAD 2009). A system answer that breaks rho_s
+satisfies every target vacuously: a state where the environment has a legal move that leaves the
+system no legal answer is won at once. The strategy below first plays the attractor to such
+deadlocks (``D_0 = epre(FALSE)``, ``D_{n+1} = D_n | epre(D_n')``), which gives short, readable
+losing plays for safety conflicts; elsewhere it plays the co-GR(1) strategy: in layer k of Zb it
+blocks the least goal j with the state in ``Yb_{k,j}``, works towards assumption ``A_i`` (memory
+i) down the ``Xb`` iterates, and moves to ``i + 1`` once ``A_i`` holds.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from synthesis.check import Enumerator, compile_clauses
+from synthesis.encoding import BDD
+from synthesis.fixpoint import Solution, realizable, solve
+from synthesis.game import Game, compile_spec
+from synthesis.spec import Clause, Spec, evaluate
+
+__all__ = [
+    "CounterNode",
+    "CounterStrategy",
+    "EnvSolution",
+    "PlayStep",
+    "counterstrategy",
+    "solve_env",
+]
+
+Value = int | bool
+_MAX_NODES = 200_000
+_MAX_STEPS = 1000
+
+
+# --------------------------------------------------------------------------- the dual fixpoint
+
+
+@dataclass(frozen=True, eq=False)
+class EnvSolution:
+    """The environment's winning region with the iterates its strategy needs.
+
+    Attributes:
+        game: The game.
+        winning: Zb, the environment's winning region (unprimed bits).
+        z_layers: Increasing iterates of mu Zb (the last equals `winning`).
+        y_sets: ``y_sets[k][j]``: nu Yb for goal j in layer k.
+        x_layers: ``x_layers[k][j][i]``: increasing iterates of mu Xb at that nu Yb.
+        deadlock: Increasing iterates of the attractor to system deadlocks (``D_0 = epre(FALSE)``).
+    """
+
+    game: Game
+    winning: BDD
+    z_layers: tuple[BDD, ...]
+    y_sets: tuple[tuple[BDD, ...], ...]
+    x_layers: tuple[tuple[tuple[tuple[BDD, ...], ...], ...], ...]
+    deadlock: tuple[BDD, ...]
+
+
+def epre(game: Game, target: BDD) -> BDD:
+    """exists x'. rho_e & forall y'. (rho_s -> target): the environment can force `target`."""
+    kit = game.encoding.kit
+    forced = kit.or_forall(~game.sys_trans, target, game.output_bits_primed)
+    return kit.and_exists(game.env_trans, forced, game.input_bits_primed)
+
+
+def _mu_x(game: Game, goal: BDD, zb: BDD, yb: BDD, assumption: BDD) -> tuple[BDD, ...]:
+    """Iterates of mu Xb. epre((!G_j | Zb') & Yb' & (A_i | Xb'))."""
+    base = (~goal | game.prime(zb)) & game.prime(yb)
+    xb = game.bdd.false
+    layers: list[BDD] = []
+    while True:
+        new = epre(game, base & (assumption | game.prime(xb)))
+        if new == xb:
+            return tuple(layers)
+        layers.append(new)
+        xb = new
+
+
+def _nu_y(game: Game, goal: BDD, zb: BDD) -> tuple[BDD, tuple[tuple[BDD, ...], ...]]:
+    """nu Yb. AND_i mu Xb ..., with the Xb iterates of the last round."""
+    bdd = game.bdd
+    yb = bdd.true
+    while True:
+        xs = tuple(_mu_x(game, goal, zb, yb, a) for a in game.env_prog)
+        new = bdd.true
+        for it in xs:
+            new &= it[-1] if it else bdd.false
+        if new == yb:
+            return yb, xs
+        yb = new
+
+
+def _deadlock_attractor(game: Game) -> tuple[BDD, ...]:
+    layers = [epre(game, game.bdd.false)]
+    while True:
+        new = layers[-1] | epre(game, game.prime(layers[-1]))
+        if new == layers[-1]:
+            return tuple(layers)
+        layers.append(new)
+
+
+def solve_env(game: Game) -> EnvSolution:
+    """Computes the dual fixpoint (see the module docstring)."""
+    bdd = game.bdd
+    zb = bdd.false
+    z_layers: list[BDD] = []
+    y_sets: list[tuple[BDD, ...]] = []
+    x_layers: list[tuple[tuple[tuple[BDD, ...], ...], ...]] = []
+    while True:
+        ys, xs = [], []
+        new = zb
+        for goal in game.sys_prog:
+            yb, xj = _nu_y(game, goal, zb)
+            ys.append(yb)
+            xs.append(xj)
+            new |= yb
+        if new == zb:
+            break
+        z_layers.append(new)
+        y_sets.append(tuple(ys))
+        x_layers.append(tuple(xs))
+        zb = new
+    return EnvSolution(game, zb, tuple(z_layers), tuple(y_sets), tuple(x_layers),
+                       _deadlock_attractor(game))
+
+
+# --------------------------------------------------------------------------- explicit strategy
+
+
+@dataclass(frozen=True)
+class CounterNode:
+    """One node of the explicit counterstrategy.
+
+    Attributes:
+        state: Full valuation (inputs and outputs) reached.
+        memory: The assumption index the environment is working towards.
+        env_move: The environment's next inputs from here.
+        succ: Successor node ids, one per legal system answer (empty: the system is stuck).
+    """
+
+    state: Mapping[str, Value]
+    memory: int
+    env_move: Mapping[str, Value]
+    succ: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class PlayStep:
+    """One row of a losing play.
+
+    Attributes:
+        step: Time step (0 = initial state).
+        inputs: The environment's inputs at this step.
+        outputs: The system's best response (None when it has none).
+        note: What happens (e.g. why the system loses here).
+    """
+
+    step: int
+    inputs: Mapping[str, Value]
+    outputs: Mapping[str, Value] | None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class _Coder:
+    names: tuple[tuple[str, bool, int, tuple[str, ...]], ...]
+
+    @staticmethod
+    def of(game: Game, variables: Sequence[Any]) -> _Coder:
+        return _Coder(tuple((v.name, v.is_bool, v.lo, game.encoding.bits[v.name])
+                            for v in variables))
+
+    def encode(self, values: Mapping[str, Value], tick: str = "") -> dict[str, bool]:
+        out: dict[str, bool] = {}
+        for name, _, lo, bits in self.names:
+            n = int(values[name]) - lo
+            for k, b in enumerate(bits):
+                out[b + tick] = bool((n >> k) & 1)
+        return out
+
+    def decode(self, a: Mapping[str, bool], tick: str = "") -> dict[str, Value]:
+        out: dict[str, Value] = {}
+        for name, is_bool, lo, bits in self.names:
+            n = sum(1 << k for k, b in enumerate(bits) if a[b + tick])
+            out[name] = bool(n) if is_bool else lo + n
+        return out
+
+    def min_order(self, tick: str = "") -> tuple[str, ...]:
+        return tuple(b + tick for _, _, _, bits in self.names for b in reversed(bits))
+
+
+@dataclass(eq=False)
+class _EnvPlayer:
+    """The environment's strategy restricted to concrete states."""
+
+    sol: EnvSolution
+    robotics: bool = False
+    _coop: dict[int, tuple[BDD, ...]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        g = self.sol.game
+        self.g = g
+        self.bdd = g.bdd
+        self.inputs = _Coder.of(g, g.spec.env_vars)
+        self.outputs = _Coder.of(g, g.spec.sys_vars)
+        self.state = _Coder.of(g, g.spec.variables)
+        self.n_assume = len(g.env_prog)
+
+    def member(self, bits: Mapping[str, bool], u: BDD) -> bool:
+        return self.bdd.let(bits, u) == self.bdd.true
+
+    def layer(self, layers: Sequence[BDD], bits: Mapping[str, bool]) -> int:
+        """Least index whose iterate holds the state (-1 if none); binary search."""
+        if not layers or not self.member(bits, layers[-1]):
+            return -1
+        lo, hi = 0, len(layers) - 1
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if self.member(bits, layers[mid]):
+                hi = mid
+            else:
+                lo = mid + 1
+        return lo
+
+    def lexmin(self, u: BDD, order: Sequence[str]) -> BDD:
+        bdd = self.bdd
+        for k, b in enumerate(order):
+            vb = bdd.var(b)
+            can0 = bdd.exist(order[k:], u & ~vb)
+            u = u & (~vb | ~can0)
+        return u
+
+    def pick(self, u: BDD, bits: Sequence[str]) -> dict[str, bool]:
+        return dict(next(iter(self.bdd.pick_iter(u, care_vars=set(bits)))))
+
+    def target(self, bits: Mapping[str, bool], i: int) -> BDD:
+        """The transition predicate the environment enforces from this state."""
+        sol, g = self.sol, self.g
+        n = self.layer(sol.deadlock, bits)
+        if n == 0:
+            return self.bdd.false
+        if n > 0:
+            return g.prime(sol.deadlock[n - 1])
+        k = self.layer(sol.z_layers, bits)
+        if k < 0:
+            raise ValueError("the state is not won by the environment")
+        j = next(j for j, y in enumerate(sol.y_sets[k]) if self.member(bits, y))
+        xs = sol.x_layers[k][j][i]
+        m = self.layer(xs, bits)
+        zprev = sol.z_layers[k - 1] if k > 0 else self.bdd.false
+        below = g.prime(xs[m - 1]) if m > 0 else self.bdd.false
+        return ((~g.sys_prog[j] | g.prime(zprev)) & g.prime(sol.y_sets[k][j])
+                & (g.env_prog[i] | below))
+
+    def env_move(self, bits: Mapping[str, bool], i: int) -> dict[str, bool]:
+        """The environment's next inputs (primed bits), least values among the forcing ones."""
+        g, kit = self.g, self.g.encoding.kit
+        t = self.bdd.let(bits, self.target(bits, i))
+        rs = self.bdd.let(bits, g.sys_trans)
+        forced = kit.or_forall(~rs, t, g.output_bits_primed) & self.bdd.let(bits, g.env_trans)
+        if forced == self.bdd.false:
+            raise ValueError("no forcing environment move (internal error)")
+        return self.pick(self.lexmin(forced, self.inputs.min_order("'")), g.input_bits_primed)
+
+    def answers(self, bits: Mapping[str, bool], xp: Mapping[str, bool]) -> list[dict[str, bool]]:
+        """All legal system answers y' (primed bits) to the environment's move."""
+        u = self.bdd.let({**bits, **xp}, self.g.sys_trans)
+        return [dict(a) for a in self.bdd.pick_iter(u, care_vars=set(self.g.output_bits_primed))]
+
+    def next_memory(self, bits: Mapping[str, bool], nxt: Mapping[str, bool], i: int) -> int:
+        a = self.bdd.let({**bits, **nxt}, self.g.env_prog[i])
+        return (i + 1) % self.n_assume if a == self.bdd.true else i
+
+    def initial_inputs(self) -> tuple[dict[str, bool] | None, list[dict[str, bool]]]:
+        """The environment's initial choice: (input bits or None, the initial states' bits)."""
+        g, kit, bdd = self.g, self.g.encoding.kit, self.bdd
+        if self.robotics:
+            cand = g.env_init & g.sys_init & self.sol.winning
+            for d in self.sol.deadlock:
+                if cand & d != bdd.false:
+                    cand = cand & d
+                    break
+            s = self.pick(self.lexmin(cand, self.state.min_order()), g.state_bits)
+            return None, [s]
+        for goal in (*self.sol.deadlock, self.sol.winning):
+            cand = g.env_init & kit.or_forall(~g.sys_init, goal, g.output_bits)
+            if cand != bdd.false:
+                break
+        x = self.pick(self.lexmin(cand, self.inputs.min_order()), g.input_bits)
+        ys = bdd.pick_iter(bdd.let(x, g.sys_init), care_vars=set(g.output_bits))
+        return x, [{**x, **y} for y in ys]
+
+    def coop_layers(self, j: int) -> tuple[BDD, ...]:
+        """States from which goal j can be met with a cooperative environment, by distance."""
+        if j not in self._coop:
+            g = self.g
+            step = g.env_trans & g.sys_trans
+            qs = (*g.input_bits_primed, *g.output_bits_primed)
+            layers = [self.bdd.exist(qs, step & g.sys_prog[j])]
+            while True:
+                new = layers[-1] | self.bdd.exist(qs, step & g.prime(layers[-1]))
+                if new == layers[-1]:
+                    break
+                layers.append(new)
+            self._coop[j] = tuple(layers)
+        return self._coop[j]
+
+
+@dataclass(frozen=True)
+class CounterStrategy:
+    """An explicit environment strategy that wins against every system behaviour.
+
+    Attributes:
+        spec: The (unrealizable) specification.
+        nodes: The reachable nodes; the index is the id.
+        initial: Initial node ids (one per system answer to the initial inputs).
+        initial_inputs: The environment's initial inputs (None in robotics semantics).
+        robotics: Whether robotics semantics was used.
+    """
+
+    spec: Spec
+    nodes: tuple[CounterNode, ...]
+    initial: tuple[int, ...]
+    initial_inputs: Mapping[str, Value] | None
+    robotics: bool
+    _player: _EnvPlayer = field(repr=False, compare=False)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON form: nodes with state, memory, environment move and successors."""
+        return {
+            "format": "hri-cell-counterstrategy",
+            "version": 1,
+            "spec": self.spec.source,
+            "semantics": "robotics" if self.robotics else "default",
+            "initial_inputs": None if self.initial_inputs is None else dict(self.initial_inputs),
+            "initial": list(self.initial),
+            "nodes": {str(k): {"state": dict(n.state), "memory": n.memory,
+                               "env_move": dict(n.env_move), "trans": list(n.succ)}
+                      for k, n in enumerate(self.nodes)},
+        }
+
+    def losing_play(self) -> list[PlayStep]:
+        """One play of this counterstrategy against the system's best effort.
+
+        The system avoids, where it can, states from which the environment forces a deadlock at
+        once, and otherwise moves towards its current goal as if the environment cooperated.
+        The play ends when the system has no legal move (a SYS_INIT or SYS_TRANS line cannot
+        hold) or when it repeats (a cycle along which some goal never holds).
+        """
+        return _play(self)
+
+    def format_table(self) -> str:
+        """The losing play as a fixed-width text table."""
+        return _table(self.spec, self.losing_play())
+
+
+def counterstrategy(spec: Spec, *, robotics: bool = False,
+                    solution: Solution | None = None) -> CounterStrategy | None:
+    """The environment's winning strategy, or None when the spec is realizable.
+
+    Args:
+        spec: The specification.
+        robotics: Slugs' robotics semantics for the initial state.
+        solution: The system's solution, if already computed (its game is reused).
+    """
+    if solution is None:
+        solution = solve(compile_spec(spec))
+    if realizable(solution, robotics=robotics):
+        return None
+    player = _EnvPlayer(solve_env(solution.game), robotics)
+    return _explore(spec, player)
+
+
+def _explore(spec: Spec, p: _EnvPlayer) -> CounterStrategy:
+    x0, starts = p.initial_inputs()
+    order = tuple(p.g.state_bits)
+    index: dict[tuple[tuple[bool, ...], int], int] = {}
+    raw: list[tuple[dict[str, bool], int]] = []
+
+    def node(bits: dict[str, bool], i: int) -> int:
+        key = (tuple(bits[b] for b in order), i)
+        if key not in index:
+            if len(raw) >= _MAX_NODES:
+                raise ValueError(f"counterstrategy has more than {_MAX_NODES} nodes")
+            index[key] = len(raw)
+            raw.append((bits, i))
+        return index[key]
+
+    initial = [node(s, 0) for s in starts]
+    built: list[CounterNode] = []
+    unprime = {b + "'": b for b in p.g.state_bits}
+    while len(built) < len(raw):
+        bits, i = raw[len(built)]
+        xp = p.env_move(bits, i)
+        out = []
+        for yp in p.answers(bits, xp):
+            nxt = {unprime[k]: v for k, v in {**xp, **yp}.items()}
+            out.append(node(nxt, p.next_memory(bits, {**xp, **yp}, i)))
+        built.append(CounterNode(p.state.decode(bits), i, p.inputs.decode(xp, "'"), tuple(out)))
+    return CounterStrategy(spec, tuple(built), tuple(initial),
+                           None if x0 is None else p.inputs.decode(x0), p.robotics, p)
+
+
+# --------------------------------------------------------------------------- the losing play
+
+
+def _blocking(spec: Spec, clauses: Sequence[Clause], cur: Mapping[str, Value],
+              given: Mapping[str, Value], primed: bool) -> str:
+    """Explains why no output valuation satisfies `clauses` (the first line every one breaks)."""
+    outs = [v for v in spec.sys_vars]
+    fail_all: list[int] | None = None
+    check = compile_clauses([c.expr for c in clauses])
+    for y in Enumerator(outs, (), primed=primed).run({}):
+        full = {**given, **y}
+        c, n = (cur, full) if primed else (full, None)
+        failing = {k for k, cl in enumerate(clauses) if not evaluate(cl.expr, c, n)}
+        fail_all = sorted(failing) if fail_all is None else [k for k in fail_all if k in failing]
+        if check(c, n) < 0:
+            return ""
+    if fail_all:
+        return clauses[fail_all[0]].describe()
+    return "no combination of its lines"
+
+
+def _play(cs: CounterStrategy) -> list[PlayStep]:
+    from synthesis.check import _with_ranges  # the same range clauses as the verifier
+
+    p, spec = cs._player, cs.spec
+    sections = _with_ranges(spec)
+    if not cs.initial:
+        x = dict(cs.initial_inputs or {})
+        why = _blocking(spec, sections["sys_init"], {}, x, False)
+        return [PlayStep(0, x, None, f"no initial state: SYS_INIT {why} cannot hold")]
+    goal = 0
+    cur = min(cs.initial, key=lambda n: _score(p, cs.nodes[n].state, goal))
+    steps: list[PlayStep] = []
+    seen: dict[tuple[int, int], int] = {}
+    for t in range(_MAX_STEPS):
+        node = cs.nodes[cur]
+        inputs = {k: node.state[k] for k in spec.input_names}
+        outputs = {k: node.state[k] for k in spec.output_names}
+        note = ""
+        if (cur, goal) in seen:
+            start = seen[(cur, goal)]
+            missing = _missed_goals(cs, steps, start, t)
+            steps.append(PlayStep(t, inputs, outputs,
+                                  f"back to step {start}: the play repeats forever and "
+                                  f"SYS_LIVENESS {missing} never holds"))
+            return steps
+        seen[(cur, goal)] = t
+        if not node.succ:
+            why = _blocking(spec, sections["sys_safety"], node.state, node.env_move, True)
+            steps.append(PlayStep(t, inputs, outputs, ""))
+            steps.append(PlayStep(t + 1, dict(node.env_move), None,
+                                  f"no legal system move: SYS_TRANS {why} cannot hold"))
+            return steps
+        nxt = min(node.succ, key=lambda n: _score(p, cs.nodes[n].state, goal))
+        reached = [j for j, c in enumerate(sections["sys_prog"])
+                   if evaluate(c.expr, node.state, cs.nodes[nxt].state)]
+        if goal in reached:
+            note = f"meets SYS_LIVENESS {sections['sys_prog'][goal].describe()}"
+            goal = (goal + 1) % len(sections["sys_prog"])
+        steps.append(PlayStep(t, inputs, outputs, note))
+        cur = nxt
+    steps.append(PlayStep(_MAX_STEPS, {}, None, f"stopped after {_MAX_STEPS} steps"))
+    return steps
+
+
+def _score(p: _EnvPlayer, state: Mapping[str, Value], goal: int
+           ) -> tuple[int, int, tuple[int, ...]]:
+    bits = p.state.encode(state)
+    doomed = 0 if p.layer(p.sol.deadlock[:1], bits) < 0 else 1
+    dist = p.layer(p.coop_layers(goal), bits)
+    return (doomed, dist if dist >= 0 else 1 << 30,
+            tuple(int(state[n]) for n in p.g.spec.output_names))
+
+
+def _missed_goals(cs: CounterStrategy, steps: list[PlayStep], start: int, end: int) -> str:
+    from synthesis.check import _with_ranges
+
+    goals = _with_ranges(cs.spec)["sys_prog"]
+    states = [{**s.inputs, **(s.outputs or {})} for s in steps[start:end]]
+    states.append(states[0])
+    met = {j for j, g in enumerate(goals) for a, b in zip(states, states[1:], strict=False)
+           if evaluate(g.expr, a, b)}
+    missing = [goals[j].describe() for j in range(len(goals)) if j not in met]
+    return "; ".join(missing) if missing else "(none)"
+
+
+def _table(spec: Spec, play: Sequence[PlayStep]) -> str:
+    ins, outs = spec.input_names, spec.output_names
+    head = ["t", *ins, "|", *outs, "note"]
+    rows = []
+    for s in play:
+        row = [str(s.step)]
+        row += [_show(s.inputs.get(n)) for n in ins]
+        row.append("|")
+        row += [_show(s.outputs.get(n)) if s.outputs is not None else "-" for n in outs]
+        row.append(s.note)
+        rows.append(row)
+    widths = [max(len(r[k]) for r in [head, *rows]) for k in range(len(head) - 1)]
+    lines = []
+    for r in [head, *rows]:
+        cells = [c.rjust(w) for c, w in zip(r[:-1], widths, strict=True)]
+        lines.append("  ".join(cells) + ("  " + r[-1] if r[-1] else ""))
+    return "\n".join(lines)
+
+
+def _show(x: Value | None) -> str:
+    if x is None:
+        return "?"
+    return str(int(x))
+
+
+def play_json(cs: CounterStrategy) -> str:
+    """The losing play and the counterstrategy's size as JSON text."""
+    return json.dumps({
+        "spec": cs.spec.source,
+        "nodes": len(cs.nodes),
+        "play": [{"step": s.step, "inputs": dict(s.inputs),
+                  "outputs": None if s.outputs is None else dict(s.outputs), "note": s.note}
+                 for s in cs.losing_play()],
+    })

@@ -237,7 +237,7 @@ def test_spec_text_round_trips_with_labels() -> None:
 
 @pytest.fixture(scope="module")
 def paper_analysis() -> Analysis:
-    return analyze(WorkCellParams.paper(), explain=False)
+    return analyze(WorkCellParams.paper(), explain=True)
 
 
 def test_paper_realizable_range_by_the_solver(paper_analysis: Analysis) -> None:
@@ -282,3 +282,42 @@ def test_variant_without_initial_obstacles_widens_the_range() -> None:
     """Reference README, variant D: no obstacle at t=0 gives 7..26."""
     a = analyze(WorkCellParams(obstacles_at_start=False), explain=False)
     assert a.realizable == tuple(range(7, 27))
+
+
+def test_edge_27_fails_safety_at_t0(paper_analysis: Analysis) -> None:
+    edge = paper_analysis.above
+    assert edge is not None and edge.backlog == 27 and edge.side == "above"
+    assert len(edge.play) == 1 and edge.play[0]["BL"] == 27
+    assert "Go" not in edge.play[0]  # no initial output satisfies SYS_INIT
+    assert edge.summary.startswith("G(BL <= 26) fails at t=0")
+
+
+def test_edge_8_obstacles_then_backlog_runs_out(paper_analysis: Analysis) -> None:
+    """Reference README section 5: O1 at t=0, O2 once the robot is at 1, BL = 0 at cell 2."""
+    edge = paper_analysis.below
+    assert edge is not None and edge.backlog == 8 and edge.side == "below"
+    play = edge.play
+    assert play[0]["BL"] == 8 and play[0]["RS"] == 0 and play[0]["O1"]
+    o2_steps = [t for t, s in enumerate(play) if s["O2"]]
+    assert o2_steps and all(play[t]["RS"] == 1 for t in o2_steps)
+    last = play[-1]
+    assert last["BL"] == 0 and last["RS"] == 2 and "Go" not in last
+    assert all(s["RS"] < 3 for s in play)  # the workstation is never reached
+    assert [s["BL"] for s in play] == sorted((s["BL"] for s in play), reverse=True)
+    assert "G(BL > 0) fails" in edge.summary and "O1 at t=0" in edge.summary
+    assert "t  RS  BL" in edge.table
+
+
+def test_analysis_json_contract(paper_analysis: Analysis) -> None:
+    data = paper_analysis.to_json()
+    assert data["realizable_initial_backlog"] == list(range(9, 27))
+    assert data["percent"] == [30.0, 86.667]
+    assert data["seconds"] > 0
+    assert data["unrealizable_below"]["backlog"] == 8
+    assert data["unrealizable_above"]["backlog"] == 27
+
+
+def test_unrealizable_everywhere_gives_empty_range() -> None:
+    a = analyze(WorkCellParams(positions=4), explain=True)
+    assert a.realizable == () and a.percent is None and a.range_text() == "none"
+    assert a.below is None and a.above is None

@@ -135,15 +135,21 @@ class ExplicitController:
     """A synthesized strategy's explicit Mealy machine as a :class:`PureController`.
 
     Memory is the machine's node id; an answer is a successor look-up (a dict per node, built
-    on first use), so it is exact and fast. Inputs for which a node has no successor (outside
-    the strategy's assumptions) raise :class:`ControllerError`.
+    on first use), so it is exact and fast. A node has no successor for inputs outside the
+    strategy's assumptions. With `recover` the controller then re-synchronises: it continues
+    from the first machine node (lowest id) whose inputs are the observed ones (every node is
+    a winning state, so the proof applies again from there if the environment behaves);
+    without one, or without `recover`, it raises :class:`ControllerError`.
 
     Args:
         machine: A ``synthesis.explicit.ExplicitStrategy``.
+        recover: Re-synchronise after an assumption violation instead of stopping.
     """
 
-    def __init__(self, machine: Any) -> None:
+    def __init__(self, machine: Any, recover: bool = True) -> None:
         self.machine = machine
+        self.recover = recover
+        self._by_inputs: dict[StateTuple, int] | None = None
         self.input_names = tuple(machine.spec.input_names)
         self.output_names = tuple(machine.spec.output_names)
         self._tables: dict[int, dict[StateTuple, int]] = {}
@@ -172,11 +178,20 @@ class ExplicitController:
             table = {self._key(self.machine.states[m]): m for m in self.machine.succ[node]}
             self._tables[node] = table
         nxt = table.get(self._key(inputs))
+        if nxt is None and self.recover:
+            nxt = self._resync(inputs)
         if nxt is None:
             shown = ", ".join(f"{n}={inputs[n]}" for n in self.input_names)
             raise ControllerError(f"the strategy has no move for inputs {shown} "
                                   f"(outside its assumptions) at node {node}")
         return self._outputs(nxt), nxt
+
+    def _resync(self, inputs: Mapping[str, Any]) -> int | None:
+        if self._by_inputs is None:
+            self._by_inputs = {}
+            for n, st in enumerate(self.machine.states):
+                self._by_inputs.setdefault(self._key(st), n)
+        return self._by_inputs.get(self._key(inputs))
 
 
 def synthesized_controller(spec: Spec, preferences: Sequence[Any] = ()

@@ -95,6 +95,7 @@ class EpisodeResult:
         backlog_min_percent: Lowest backlog seen, percent (None when unknown).
         backlog_max_percent: Highest backlog seen, percent (None when unknown).
         max_goal_gap: Longest run of steps without the goal (abstract mode; None otherwise).
+        scenario: The scenario path the episode came from.
     """
 
     index: int
@@ -112,6 +113,7 @@ class EpisodeResult:
     backlog_min_percent: float | None = None
     backlog_max_percent: float | None = None
     max_goal_gap: int | None = None
+    scenario: str = ""
 
     def first(self, kind: str = "guarantee") -> dict[str, Any] | None:
         """The first violation record of a kind, if any."""
@@ -152,6 +154,7 @@ class _Context:
     duration: float
     game: Any = None
     faults: Any = None
+    forced_faults: Any = None
 
 
 _CONTEXTS: dict[tuple[str, bool, str], _Context] = {}
@@ -187,21 +190,33 @@ def _synthesized(spec: Any) -> tuple[Any, Any]:
         raise CampaignError(str(e)) from None
 
 
-def _faults_for(scenario: Any) -> Any:
-    """The abstract-game fault rules matching a scenario's ``[faults]`` table (None if off)."""
+def _fault_rules(scenario: Any, force: bool) -> Any:
+    """Abstract-game fault rules from a scenario's ``[faults]`` table.
+
+    Mapping: ``long_block_prob`` -> Φd2 (a person stays a second step), ``intrude_target_prob``
+    -> Φd1 (a person steps into the robot's target cell), ``double_failure_prob`` -> Φd4's S
+    part (the second drop-off try fails too), ``worker_speedup`` s > 1 -> Φd6/Φd7/Φd8 broken
+    with probability 1 - 1/s per step (the backlog drops faster than assumed). Returns None
+    when faults are off (``enabled = false`` and not `force`); with `force` and no rates set,
+    any assumption is broken with probability 0.05 per step.
+    """
     from hri_sim.abstract import Faults
 
     f = getattr(scenario, "faults", None)
-    if f is None or not f.enabled:
+    if not force and (f is None or not f.enabled):
         return None
-    speed = float(f.worker_speedup)
-    rules = (
-        (r"d2\b", float(f.long_block_prob)),
-        (r"d1\b", float(f.intrude_target_prob)),
-        (r"d4\b.*S part", float(f.double_failure_prob)),
-        (r"d6\b|d7\b|d8\b", 1.0 - 1.0 / speed if speed > 1.0 else 0.0),
-    )
-    return Faults(tuple(r for r in rules if r[1] > 0)) if any(p > 0 for _, p in rules) else None
+    rules: tuple[tuple[str, float], ...] = ()
+    if f is not None:
+        speed = float(f.worker_speedup)
+        rules = tuple(r for r in (
+            (r"d2\b", float(f.long_block_prob)),
+            (r"d1\b", float(f.intrude_target_prob)),
+            (r"d4\b.*S part", float(f.double_failure_prob)),
+            (r"d6\b|d7\b|d8\b", 1.0 - 1.0 / speed if speed > 1.0 else 0.0),
+        ) if r[1] > 0)
+    if rules:
+        return Faults(rules)
+    return Faults() if force else None
 
 
 def _abstract_context(path: str, controller: str) -> _Context:
@@ -230,7 +245,8 @@ def _abstract_context(path: str, controller: str) -> _Context:
         solution = _solution_or_none(spec)
     bound = default_response_bound(spec, solution)
     game = AbstractGame(spec, pure, response_bound=bound)
-    return _Context(scenario, spec, t_d, levels, duration, game, _faults_for(scenario))
+    return _Context(scenario, spec, t_d, levels, duration, game, _fault_rules(scenario, False),
+                    _fault_rules(scenario, True))
 
 
 def _solution_or_none(spec: Any) -> Any:
@@ -294,11 +310,7 @@ def _abstract_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episo
     from hri_sim.abstract import run_abstract_episode
 
     steps = max(1, math.ceil(duration / ctx.t_d - 1e-9))
-    faults = ctx.faults if task.faults is None else (ctx.faults if task.faults else None)
-    if task.faults and ctx.faults is None:
-        from hri_sim.abstract import Faults
-
-        faults = Faults()
+    faults = {None: ctx.faults, True: ctx.forced_faults, False: None}[task.faults]
     ep = run_abstract_episode(ctx.game, seed=task.seed, steps=steps, faults=faults)
     return EpisodeResult(
         index=task.index, seed=task.seed, mode="abstract", controller=task.controller,
@@ -307,7 +319,8 @@ def _abstract_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episo
         assumption_violations=ep.assumption_violations, by_clause=ep.by_clause,
         records=tuple(_scale_time(v.to_dict(), ctx.t_d) for v in ep.records),
         deliveries=ep.goal_hits, backlog_min_percent=_percent(ep.track_min, ctx.levels),
-        backlog_max_percent=_percent(ep.track_max, ctx.levels), max_goal_gap=ep.max_goal_gap)
+        backlog_max_percent=_percent(ep.track_max, ctx.levels), max_goal_gap=ep.max_goal_gap,
+        scenario=task.scenario)
 
 
 def _scale_time(record: dict[str, Any], t_d: float) -> dict[str, Any]:
@@ -345,7 +358,7 @@ def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episod
         assumption_violations=len(a), by_clause=tuple(sorted(counts.items())),
         records=tuple(g[:10] + a[:10]), deliveries=int(getattr(s, "deliveries", 0)),
         backlog_min_percent=getattr(s, "backlog_min_percent", None),
-        backlog_max_percent=getattr(s, "backlog_max_percent", None))
+        backlog_max_percent=getattr(s, "backlog_max_percent", None), scenario=task.scenario)
 
 
 def run_chunk(tasks: Sequence[EpisodeTask]) -> list[EpisodeResult]:

@@ -1,0 +1,82 @@
+"""``hri-sim campaign``: many seeded episodes in parallel, with a table of monitor findings."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Registers the campaign options (the exact contract plus replay helpers)."""
+    parser.add_argument("scenario", metavar="SCENARIO",
+                        help="scenario .toml (with --abstract also a .structuredslugs/.slugsin)")
+    parser.add_argument("--episodes", type=int, default=100, metavar="N",
+                        help="number of episodes (default 100)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="campaign seed; episode seeds come from SeedSequence(S) (default 0)")
+    parser.add_argument("--workers", type=int, default=None, metavar="W",
+                        help="worker processes (default: the CPU count)")
+    parser.add_argument("--abstract", action="store_true",
+                        help="play the spec-level game (thousands of episodes per second)")
+    parser.add_argument("--controller", choices=("synthesized", "naive"), default="synthesized",
+                        help="controller under test (default synthesized)")
+    parser.add_argument("--duration", type=float, default=None, metavar="SECONDS",
+                        help="simulated seconds per episode (default: the scenario's)")
+    parser.add_argument("--summary", type=Path, default=None, metavar="FILE.json",
+                        help="write the summary as JSON")
+    parser.add_argument("--faults", choices=("scenario", "on", "off"), default="scenario",
+                        help="abstract mode: fault injection (default: the scenario's [faults])")
+    parser.add_argument("--episode-seed", type=int, action="append", default=None,
+                        metavar="SEED", help="run exactly this episode seed (repeatable); "
+                        "used by the replay commands the report prints")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _print_episode(result: object) -> None:
+    """Details of one replayed episode: every violation record kept."""
+    records = getattr(result, "records", ())
+    print(f"episode seed {result.seed}: {result.steps} steps, end: {result.end}, "  # type: ignore[attr-defined]
+          f"{result.guarantee_violations} guarantee / "  # type: ignore[attr-defined]
+          f"{result.assumption_violations} assumption violations")  # type: ignore[attr-defined]
+    for r in records:
+        vals = ", ".join(f"{k}={v}" for k, v in r.get("values", {}).items())
+        tag = " (after an assumption violation)" if r.get("after_assumption_violation") else ""
+        print(f"  step {r['step']} t={r['time']:g}s {r['kind']} {r['label']}: "
+              f"{r['formula']}  with {vals}{tag}")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Runs the campaign; exit 0 when it ran (whatever the monitors found), 2 on bad input."""
+    from hri_sim.campaign import CampaignError, format_table, run_campaign
+
+    if args.episodes < 0:
+        print(f"hri-sim campaign: --episodes must be >= 0, got {args.episodes}", file=sys.stderr)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print(f"hri-sim campaign: --workers must be >= 1, got {args.workers}", file=sys.stderr)
+        return 2
+    faults = {"scenario": None, "on": True, "off": False}[args.faults]
+    try:
+        summary, results = run_campaign(
+            args.scenario, args.episodes, seed=args.seed, workers=args.workers,
+            abstract=args.abstract, controller=args.controller, duration=args.duration,
+            faults=faults, progress=not args.no_progress and sys.stderr.isatty(),
+            seeds=args.episode_seed)
+    except CampaignError as e:
+        print(f"hri-sim campaign: {e}", file=sys.stderr)
+        return 2
+    print(format_table(summary))
+    if args.episode_seed:
+        for r in results:
+            _print_episode(r)
+    if args.summary is not None:
+        try:
+            args.summary.write_text(json.dumps(summary.to_dict(), indent=2) + "\n",
+                                    encoding="utf-8")
+        except OSError as e:
+            print(f"hri-sim campaign: cannot write {args.summary}: {e.strerror or e}",
+                  file=sys.stderr)
+            return 2
+    return 0

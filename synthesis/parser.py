@@ -655,7 +655,9 @@ class _InfixParser:
 
     def reference(self, t: _Tok) -> _Node:
         """A keyword or a declared variable (primed by ``'`` or by an enclosing next)."""
-        if t.text in _KEYWORDS and not t.primed:
+        if t.text in _KEYWORDS:
+            if t.primed:
+                raise self.error(t.col, f"the constant {t.text} cannot be primed")
             return _Node(BoolConst(t.text == "TRUE"), True, t.col)
         try:
             var = self.spec.var(t.text)

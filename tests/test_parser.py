@@ -248,6 +248,34 @@ def test_declarations_and_labels() -> None:
     assert spec.source == "p"
 
 
+def test_crlf_bom_and_spaced_declarations(tmp_path: Path) -> None:
+    text = "\ufeff[INPUT]\r\n n : 0 ... 3 \r\n[SYS_INIT]\r\n# lbl\r\nn = 2\r\n"
+    spec = parse_structured(text)
+    assert spec.env_vars == (Variable.integer("n", 0, 3),)
+    assert spec.sys_init == (Clause(Compare("=", a("n"), IntConst(2)), 5, "lbl", "n = 2"),)
+    path = tmp_path / "spec.txt"
+    path.write_bytes(text.encode())
+    assert detect_format(text, path) == "structured"
+    assert parse_file(path) == spec.replace(source=str(path))
+
+
+def test_format_detection_by_content(tmp_path: Path) -> None:
+    prefix = "[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n| ! a b'\n$ 1 a\n[SYS_LIVENESS]\nb\n"
+    infix = "[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n! a | b'\n"
+    assert detect_format(prefix, "s.txt") == "slugsin"
+    assert detect_format(infix, "s.txt") == "structured"
+    assert detect_format(infix, "s.slugsin") == "slugsin"
+    assert detect_format(prefix, "s.structuredslugs") == "structured"
+    assert detect_format("[INPUT]\nx:0...1\n", "s") == "structured"
+    for name, text in (("p.txt", prefix), ("i.txt", infix)):
+        (tmp_path / name).write_text(text)
+        assert parse_file(tmp_path / name).sys_safety[0].expr == BinOp(
+            "|", Not(a("a")), a("b", True))
+    (tmp_path / "i.slugsin").write_text(infix)
+    with pytest.raises(SpecSyntaxError, match="undeclared variable a|stray text"):
+        parse_file(tmp_path / "i.slugsin")
+
+
 def test_sections_may_be_missing_empty_or_repeated() -> None:
     spec = parse_structured("[OUTPUT]\nq\n[SYS_LIVENESS]\nq\n[SYS_TRANS]\n[SYS_LIVENESS]\n!q\n")
     assert spec.env_vars == () and spec.env_init == () and spec.sys_safety == ()
@@ -307,6 +335,7 @@ def test_section_variable_rules() -> None:
     (HEAD + "[SYS_TRANS]\nx * 2 = y\n", 10, 3, "multiplication is not supported"),
     (HEAD + "[SYS_TRANS]\nx = y = 3\n", 10, 7, "comparisons cannot be chained"),
     (HEAD + "[SYS_TRANS]\na'' | b\n", 10, 3, "double prime"),
+    (HEAD + "[SYS_TRANS]\na | TRUE'\n", 10, 5, "the constant TRUE cannot be primed"),
     (HEAD + "[SYS_TRANS]\nG a\n", 10, 1, "temporal operator G is not supported"),
     (HEAD + "[SYS_TRANS]\nnext(next(a))\n", 10, 6, "nested next"),
     (HEAD + "[SYS_TRANS]\nnext(a')\n", 10, 6, "primed inside next"),
@@ -552,6 +581,29 @@ def test_written_formulas_are_ascii_and_reparse_one_by_one(spec: Spec) -> None:
             text = format_formula(c.expr)
             assert text.isascii() and "\n" not in text
             assert parse_formula(text, spec) == c.expr
+
+
+@st.composite
+def dag_specs(draw: st.DrawFn) -> Spec:
+    """Random Boolean DAGs: every new node may reuse any earlier node."""
+    nodes: list[Expr] = [a("a"), a("b", True), BoolConst(draw(st.booleans()))]
+    for _ in range(draw(st.integers(1, 14))):
+        op = draw(st.sampled_from(["!", "&", "|", "^"]))
+        pick = st.integers(0, len(nodes) - 1)
+        if op == "!":
+            nodes.append(Not(nodes[draw(pick)]))
+        else:
+            nodes.append(BinOp(op, nodes[draw(pick)], nodes[draw(pick)]))  # type: ignore[arg-type]
+    return Spec(env_vars=(Variable.boolean("a"),), sys_vars=(Variable.boolean("b"),),
+                sys_safety=(Clause(nodes[-1], 0, draw(labels), ""),))
+
+
+@settings(max_examples=150, deadline=None)
+@given(dag_specs())
+def test_round_trip_random_dags_stays_linear(spec: Spec) -> None:
+    text = format_structured(spec)
+    assert len(text) < 200 + 40 * 17
+    assert normalized(parse_structured(text)) == normalized(spec), text
 
 
 def test_writer_rejects_unwritable_names() -> None:

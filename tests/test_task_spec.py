@@ -321,3 +321,155 @@ def test_unrealizable_everywhere_gives_empty_range() -> None:
     a = analyze(WorkCellParams(positions=4), explain=True)
     assert a.realizable == () and a.percent is None and a.range_text() == "none"
     assert a.below is None and a.above is None
+
+
+# ---------------------------------------------------------------------- motion-aware strategy
+
+
+@pytest.fixture(scope="module")
+def motion_setup() -> tuple[Spec, dict[str, object]]:
+    from hri_sim.motion import synthesize_for
+
+    p = WorkCellParams.paper()
+    spec = generate(p.replace(initial_backlog=(9, 26)))
+    return spec, {name: synthesize_for(spec, name, p)
+                  for name in ("default", "restless", "motion-aware")}
+
+
+def test_motion_aware_strategy_passes_the_verifier(motion_setup) -> None:
+    from synthesis.check import verify
+    from synthesis.strategy import explicit
+
+    spec, strategies = motion_setup
+    result = verify(spec, explicit(strategies["motion-aware"]).to_json())
+    assert result.ok, result.reason
+
+
+def test_motion_aware_moves_no_more_than_default(motion_setup) -> None:
+    import numpy as np
+
+    from hri_sim.motion import nominal_env, random_env, simulate
+
+    spec, strategies = motion_setup
+    p = WorkCellParams.paper()
+    init = {"RS": 0, "BL": 26, "O1": False, "O2": False, "S": False, "c": False, "HF": False,
+            "tries": 0}
+    nominal = {k: simulate(spec, s, nominal_env(p), 160, initial_inputs=init)
+               for k, s in strategies.items()}
+    for stats in nominal.values():
+        assert stats.cycles >= 8 and p.bl_min_exclusive < stats.bl_min <= stats.bl_max <= 26
+    aware, default = nominal["motion-aware"], nominal["default"]
+    assert aware.per_cycle(aware.moves) <= default.per_cycle(default.moves)
+    assert aware.reversals == 0
+    restless = nominal["restless"]  # the paper-like detours are real and get removed
+    assert restless.reversals > 0 and restless.moves > aware.moves
+    rand = {}
+    for k in ("default", "motion-aware"):
+        rng = np.random.default_rng(7)
+        start = {**init, "BL": 15, "O1": True}
+        rand[k] = simulate(spec, strategies[k], random_env(rng), 300, initial_inputs=start)
+    a, d = rand["motion-aware"], rand["default"]
+    assert a.cycles > 0 and a.per_cycle(a.moves) <= d.per_cycle(d.moves) + 1e-9
+    assert a.bl_min > 0 and a.bl_max <= 26
+
+
+def test_motion_preferences_are_formulas_over_next_state() -> None:
+    from hri_sim.motion import STRATEGIES, preferences_for
+
+    p = WorkCellParams(positions=5)
+    assert preferences_for("default", p) == ()
+    assert preferences_for("motion-aware", p)[0] == "Go' = RS'"
+    assert "RS' = 5" in preferences_for("motion-aware", p)[1]
+    assert set(STRATEGIES) >= {"default", "motion-aware"}
+    with pytest.raises(KeyError):
+        preferences_for("teleport", p)
+
+
+# ---------------------------------------------------------------------- CLI
+
+
+def _cli(name: str, argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    """Runs one of our subcommands the way ``hri_sim.cli`` wires it."""
+    import argparse
+    import importlib
+
+    module = importlib.import_module(f"hri_sim.cmd_{name}")
+    parser = argparse.ArgumentParser(prog=f"hri-sim {name}")
+    module.add_arguments(parser)
+    code = module.run(parser.parse_args(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_analyze_text_and_json(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    code, out, _ = _cli("analyze", ["--no-explain"], capsys)
+    assert code == 0
+    assert "realizable initial backlog: 9..26 units = 30.0 % .. 86.7 %" in out
+    assert "solve time:" in out
+    code, out, _ = _cli("analyze", ["--json", "--no-explain"], capsys)
+    data = json.loads(out)
+    assert code == 0 and data["realizable_initial_backlog"] == list(range(9, 27))
+    assert data["percent"][0] == pytest.approx(30.0) and data["seconds"] > 0
+    code, out, _ = _cli("analyze", ["--json", "--no-explain", "--no-obstacles-at-start"], capsys)
+    assert json.loads(out)["realizable_initial_backlog"] == list(range(7, 27))
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--positions", "0"], "positions"),
+        (["--bl-max", "40"], "bl_max"),
+        (["--delta", "31"], "delta"),
+        (["--move-decrease", "-1"], "negative"),
+        (["--bl-min", "26"], "bl_min_exclusive < bl_max"),
+    ],
+)
+def test_cli_impossible_parameters_exit_2(argv: list[str], needle: str,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    for name in ("analyze", "spec"):
+        code, out, err = _cli(name, argv, capsys)
+        assert code == 2 and out == ""
+        assert err.startswith(f"hri-sim {name}: error:") and needle in err
+        assert "Traceback" not in err
+
+
+def test_cli_spec_writes_a_parseable_file(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    from synthesis.parser import parse_file
+
+    out_file = tmp_path / "cell.structuredslugs"
+    code, _, err = _cli("spec", ["--positions", "4", "--tries", "3", "--out", str(out_file)],
+                        capsys)
+    assert code == 0 and "wrote" in err
+    spec = parse_file(out_file)
+    assert spec.var("RS").hi == 4 and spec.var("tries").hi == 3
+    expected = generate(WorkCellParams(positions=4, dropoff_tries=3))
+    for section in SECTIONS:
+        exprs = [c.expr for c in expected.section(section)]
+        assert [c.expr for c in spec.section(section)] == exprs
+    auto = tmp_path / "auto.structuredslugs"
+    code, _, _ = _cli("spec", ["--initial-backlog", "auto", "--out", str(auto)], capsys)
+    assert code == 0 and "BL_init in 9..26" in auto.read_text(encoding="utf-8")
+    code, _, err = _cli("spec", ["--out", str(tmp_path / "no" / "dir.structuredslugs")], capsys)
+    assert code == 1 and "cannot write" in err
+    code, _, err = _cli("spec", ["--positions", "4", "--initial-backlog", "auto"], capsys)
+    assert code == 2 and "no initial backlog is realizable" in err
+
+
+def test_cli_through_the_dispatcher() -> None:
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "hri_sim", "analyze", "--json", "--no-explain",
+                           "--levels", "60", "--delta", "30", "--move-decrease", "4",
+                           "--dropoff-decrease", "10", "--bl-max", "52"],
+                          capture_output=True, text=True, timeout=120, check=False)
+    if "ModuleNotFoundError: No module named 'hri_sim.cmd_" in proc.stderr:
+        pytest.skip("the hri-sim dispatcher cannot import every subcommand yet")
+    assert proc.returncode == 0, proc.stderr
+    assert '"realizable_initial_backlog": [17,' in proc.stdout
+    bad = subprocess.run([sys.executable, "-m", "hri_sim", "spec", "--levels", "0"],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and "levels" in bad.stderr

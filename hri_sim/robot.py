@@ -1,0 +1,377 @@
+"""The HSR model: its MJCF part, a cached name->id index and robot queries in SI units."""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    import mujoco
+    from dm_control import mjcf
+
+ASSETS = Path(__file__).resolve().parents[1] / "assets"
+ROBOT_XML = ASSETS / "hsr" / "robot.xml"
+"""The robot-only MJCF (menagerie style)."""
+PREFIX = "hsrb"
+"""Namespace of the robot in the composed cell (its MJCF model name)."""
+
+MAX_BASE_SPEED = 0.22
+"""Maximum planar speed of the HSR's omnidirectional base (m/s, Toyota's specification)."""
+MAX_YAW_RATE = 1.0
+"""Maximum yaw rate of the base (rad/s; our choice, the URDF does not state one)."""
+
+ARM_JOINTS: tuple[str, ...] = (
+    "arm_lift_joint", "arm_flex_joint", "arm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
+"""The 5-DOF arm, by URDF joint name, base to hand."""
+HEAD_JOINTS: tuple[str, ...] = ("head_pan_joint", "head_tilt_joint")
+ACTUATOR_OF_JOINT: dict[str, str] = {
+    "arm_lift_joint": "arm_lift", "arm_flex_joint": "arm_flex", "arm_roll_joint": "arm_roll",
+    "wrist_flex_joint": "wrist_flex", "wrist_roll_joint": "wrist_roll",
+    "head_pan_joint": "head_pan", "head_tilt_joint": "head_tilt", "hand_motor_joint": "grip"}
+"""Position actuator commanding each joint (actuators are named for the command)."""
+BASE_JOINTS: tuple[str, str, str] = ("base_x_joint", "base_y_joint", "base_yaw_joint")
+BASE_ACTUATORS: tuple[str, str, str] = ("base_vx", "base_vy", "base_wz")
+
+GRIPPER_OPEN = 1.0
+"""hand_motor_joint angle (rad) for a wide-open hand (URDF range -0.798..1.24)."""
+GRIPPER_CLOSED = -0.798
+"""hand_motor_joint angle (rad) commanded to close the hand fully."""
+
+LASER_MIN_ANGLE = -2.1
+LASER_MAX_ANGLE = 2.1
+LASER_BEAMS = 241
+"""Beams of the simulated base laser (URDF: 721 over +-2.1 rad; 241 gives 1.0 deg steps)."""
+LASER_RANGE_MIN = 0.05
+LASER_RANGE_MAX = 10.0
+"""Range limits (m). Beams that hit nothing within the maximum read `LASER_RANGE_MAX`."""
+_LASER_GEOMGROUP = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # cell + people; not the robot
+
+HEAD_CAMERA = "head_rgbd"
+HEAD_HFOV_DEG = 60.0
+"""Horizontal field of view of the head RGB-D camera (deg)."""
+
+
+def load_mjcf() -> mjcf.RootElement:
+    """Returns the robot's MJCF part (without its keyframe, which only fits the robot alone)."""
+    from dm_control import mjcf
+
+    model = mjcf.from_path(str(ROBOT_XML))
+    for key in list(model.keyframe.key):
+        key.remove()
+    return model
+
+
+@functools.cache
+def home_pose() -> dict[str, float]:
+    """Returns the robot's ``home`` keyframe from robot.xml as {joint name: position}."""
+    import mujoco
+
+    model = mujoco.MjModel.from_xml_path(str(ROBOT_XML))
+    key = model.key("home")
+    return {model.joint(j).name: float(key.qpos[model.jnt_qposadr[j]])
+            for j in range(model.njnt)}
+
+
+def _id(model: mujoco.MjModel, kind: str, name: str) -> int:
+    import mujoco
+
+    obj = {"joint": mujoco.mjtObj.mjOBJ_JOINT, "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR,
+           "site": mujoco.mjtObj.mjOBJ_SITE, "body": mujoco.mjtObj.mjOBJ_BODY,
+           "sensor": mujoco.mjtObj.mjOBJ_SENSOR, "camera": mujoco.mjtObj.mjOBJ_CAMERA,
+           "geom": mujoco.mjtObj.mjOBJ_GEOM}[kind]
+    i = mujoco.mj_name2id(model, obj, name)
+    if i < 0:
+        raise KeyError(f"no {kind} named {name!r} in the model")
+    return int(i)
+
+
+@dataclass(frozen=True)
+class RobotIndex:
+    """Addresses of the robot's joints, actuators, sensors, sites and bodies, cached once.
+
+    Attributes:
+        qpos: {joint name (unprefixed): qpos address}.
+        dof: {joint name: dof address}.
+        actuator: {actuator name (unprefixed): actuator id}.
+        force_adr: sensordata address of the wrist force (3 values).
+        torque_adr: sensordata address of the wrist torque (3 values).
+        ft_site: Site id of the wrist F/T sensor.
+        laser_site: Site id of the base laser (x forward, z up).
+        grasp_site: Site id between the fingertips.
+        tray_site: Site id on the tray's floor.
+        base_body: Body id of the base (``base_footprint``).
+        hand_body: Body id of the palm (grasp welds attach here).
+        tray_body: Body id of the tray.
+        camera: Camera id of ``head_rgbd``.
+        hand_geoms: Geom ids of the palm and both fingers.
+        bodies: Ids of all robot bodies.
+    """
+
+    qpos: dict[str, int]
+    dof: dict[str, int]
+    actuator: dict[str, int]
+    force_adr: int
+    torque_adr: int
+    ft_site: int
+    laser_site: int
+    grasp_site: int
+    tray_site: int
+    base_body: int
+    hand_body: int
+    tray_body: int
+    camera: int
+    hand_geoms: frozenset[int]
+    bodies: frozenset[int]
+
+    @classmethod
+    def from_model(cls, model: mujoco.MjModel, prefix: str = PREFIX) -> RobotIndex:
+        """Looks every name up once in a compiled model whose robot names carry `prefix`/."""
+        p = f"{prefix}/" if prefix else ""
+        joints = (*BASE_JOINTS, "torso_lift_joint", *HEAD_JOINTS, *ARM_JOINTS,
+                  "hand_motor_joint", "hand_r_proximal_joint")
+        jid = {j: _id(model, "joint", p + j) for j in joints}
+        actuators = (*BASE_ACTUATORS, *ACTUATOR_OF_JOINT.values())
+        base = _id(model, "body", p + "base_footprint")
+        bodies = frozenset(b for b in range(model.nbody) if _is_descendant(model, b, base))
+        return cls(
+            qpos={j: int(model.jnt_qposadr[i]) for j, i in jid.items()},
+            dof={j: int(model.jnt_dofadr[i]) for j, i in jid.items()},
+            actuator={a: _id(model, "actuator", p + a) for a in actuators},
+            force_adr=int(model.sensor_adr[_id(model, "sensor", p + "wrist_ft_sensor_force")]),
+            torque_adr=int(model.sensor_adr[_id(model, "sensor", p + "wrist_ft_sensor_torque")]),
+            ft_site=_id(model, "site", p + "wrist_ft_sensor"),
+            laser_site=_id(model, "site", p + "base_range_sensor"),
+            grasp_site=_id(model, "site", p + "grasp_site"),
+            tray_site=_id(model, "site", p + "tray_site"),
+            base_body=base,
+            hand_body=_id(model, "body", p + "hand_palm_link"),
+            tray_body=_id(model, "body", p + "tray_link"),
+            camera=_id(model, "camera", p + HEAD_CAMERA),
+            hand_geoms=frozenset(_id(model, "geom", p + g)
+                                 for g in ("palm_collision", "hand_l_finger", "hand_r_finger")),
+            bodies=bodies,
+        )
+
+
+def _is_descendant(model: mujoco.MjModel, body: int, ancestor: int) -> bool:
+    while body > 0:
+        if body == ancestor:
+            return True
+        body = int(model.body_parentid[body])
+    return ancestor == 0
+
+
+class Robot:
+    """Robot-level queries and commands on a compiled model, in SI units.
+
+    Args:
+        model: The compiled cell (or robot scene) model.
+        data: Its data.
+        prefix: Namespace of the robot's names in `model` ("" for robot.xml alone).
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, prefix: str = PREFIX) -> None:
+        self.model = model
+        self.data = data
+        self.index = RobotIndex.from_model(model, prefix)
+        angles = np.linspace(LASER_MIN_ANGLE, LASER_MAX_ANGLE, LASER_BEAMS)
+        self._laser_angles = angles
+        self._laser_local = np.stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)], 1)
+        self._ray_geomid = np.zeros(LASER_BEAMS, dtype=np.int32)
+        self._ray_dist = np.zeros(LASER_BEAMS, dtype=np.float64)
+        self._renderers: dict[tuple[int, int, bool], mujoco.Renderer] = {}
+
+    # ---- base ---------------------------------------------------------------------------------
+    def base_pose(self) -> tuple[float, float, float]:
+        """Returns the base's planar pose (x, y, yaw) in the world frame (m, m, rad)."""
+        q = self.data.qpos
+        i = self.index.qpos
+        return (float(q[i["base_x_joint"]]), float(q[i["base_y_joint"]]),
+                float(q[i["base_yaw_joint"]]))
+
+    def base_velocity(self) -> tuple[float, float, float]:
+        """Returns the base's world-frame velocity (vx, vy, wz) (m/s, m/s, rad/s)."""
+        v = self.data.qvel
+        i = self.index.dof
+        return (float(v[i["base_x_joint"]]), float(v[i["base_y_joint"]]),
+                float(v[i["base_yaw_joint"]]))
+
+    def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:
+        """Commands a world-frame base velocity; the planar speed is clipped to 0.22 m/s.
+
+        The direction is kept when clipping; the yaw rate is clipped to `MAX_YAW_RATE`.
+        """
+        speed = math.hypot(vx, vy)
+        if speed > MAX_BASE_SPEED:
+            vx, vy = vx * MAX_BASE_SPEED / speed, vy * MAX_BASE_SPEED / speed
+        a = self.index.actuator
+        ctrl = self.data.ctrl
+        ctrl[a["base_vx"]] = vx
+        ctrl[a["base_vy"]] = vy
+        ctrl[a["base_wz"]] = min(max(wz, -MAX_YAW_RATE), MAX_YAW_RATE)
+
+    def set_base_pose(self, x: float, y: float, yaw: float) -> None:
+        """Teleports the base (for set-up and tests) and stops it."""
+        i, d = self.index.qpos, self.index.dof
+        for joint, value in zip(BASE_JOINTS, (x, y, yaw), strict=True):
+            self.data.qpos[i[joint]] = value
+            self.data.qvel[d[joint]] = 0.0
+        self.set_base_velocity(0.0, 0.0, 0.0)
+
+    # ---- arm, head, gripper ------------------------------------------------------------------
+    def arm_joint_positions(self) -> dict[str, float]:
+        """Returns the five arm joint positions {URDF joint name: m or rad}."""
+        return {j: float(self.data.qpos[self.index.qpos[j]]) for j in ARM_JOINTS}
+
+    def head_joint_positions(self) -> dict[str, float]:
+        """Returns {head_pan_joint, head_tilt_joint: rad}."""
+        return {j: float(self.data.qpos[self.index.qpos[j]]) for j in HEAD_JOINTS}
+
+    def set_joint_targets(self, targets: dict[str, float]) -> None:
+        """Sets position-servo targets by joint name, clipped to each actuator's range.
+
+        Raises:
+            KeyError: for a name that is not a commanded arm, head or hand joint.
+        """
+        for joint, value in targets.items():
+            if joint not in ACTUATOR_OF_JOINT:
+                raise KeyError(f"no commanded joint {joint!r}; known: {sorted(ACTUATOR_OF_JOINT)}")
+            a = self.index.actuator[ACTUATOR_OF_JOINT[joint]]
+            lo, hi = self.model.actuator_ctrlrange[a]
+            self.data.ctrl[a] = min(max(float(value), lo), hi)
+
+    def set_arm_targets(self, targets: dict[str, float]) -> None:
+        """Sets arm targets {arm joint name: m or rad}; see `set_joint_targets`."""
+        bad = sorted(set(targets) - set(ARM_JOINTS))
+        if bad:
+            raise KeyError(f"not an arm joint: {bad[0]!r}; arm joints: {ARM_JOINTS}")
+        self.set_joint_targets(targets)
+
+    def arm_targets(self) -> dict[str, float]:
+        """Returns the current arm servo targets {arm joint name: m or rad}."""
+        return {j: float(self.data.ctrl[self.index.actuator[ACTUATOR_OF_JOINT[j]]])
+                for j in ARM_JOINTS}
+
+    def set_head(self, pan: float, tilt: float) -> None:
+        """Points the head (rad): pan + turns left, tilt + looks up (URDF axis -y)."""
+        self.set_joint_targets({"head_pan_joint": pan, "head_tilt_joint": tilt})
+
+    def set_gripper(self, opening: float) -> None:
+        """Commands the hand_motor_joint angle (rad): `GRIPPER_OPEN` .. `GRIPPER_CLOSED`."""
+        self.set_joint_targets({"hand_motor_joint": opening})
+
+    def gripper_opening(self) -> float:
+        """Returns the measured hand_motor_joint angle (rad)."""
+        return float(self.data.qpos[self.index.qpos["hand_motor_joint"]])
+
+    def hand_position(self) -> np.ndarray:
+        """Returns the world position (m) of the grasp point between the fingertips."""
+        return self.data.site_xpos[self.index.grasp_site].copy()
+
+    def set_joint_positions(self, positions: dict[str, float]) -> None:
+        """Teleports joints (unprefixed names) and sets their servo targets to match."""
+        for joint, value in positions.items():
+            self.data.qpos[self.index.qpos[joint]] = value
+            self.data.qvel[self.index.dof[joint]] = 0.0
+            if joint in ACTUATOR_OF_JOINT:
+                self.data.ctrl[self.index.actuator[ACTUATOR_OF_JOINT[joint]]] = value
+
+    # ---- sensors ------------------------------------------------------------------------------
+    def wrist_wrench(self) -> tuple[np.ndarray, np.ndarray]:
+        """Returns the wrist F/T reading (force N, torque N m), each (3,), in the sensor frame.
+
+        MuJoCo's convention: the force the arm exerts on the hand side of the sensor (the hand,
+        its fingers and anything held), so holding still it reads the hand's weight upward.
+        """
+        s = self.data.sensordata
+        f, t = self.index.force_adr, self.index.torque_adr
+        return s[f:f + 3].copy(), s[t:t + 3].copy()
+
+    def wrist_force_world(self) -> np.ndarray:
+        """Returns the wrist force rotated into the world frame (N), (3,)."""
+        force, _ = self.wrist_wrench()
+        return self.data.site_xmat[self.index.ft_site].reshape(3, 3) @ force
+
+    def laser_angles(self) -> np.ndarray:
+        """Returns the beam angles (rad) in the laser frame, -2.1..2.1, (LASER_BEAMS,)."""
+        return self._laser_angles.copy()
+
+    def laser_ranges(self) -> np.ndarray:
+        """Casts the laser beams and returns their ranges (m), (LASER_BEAMS,).
+
+        Rays start at the laser site (0.1675, 0, 0.1844) in the base frame, in the base's
+        horizontal plane, and see geom groups 0 (cell) and 1 (people), not the robot itself.
+        Beams that hit nothing within `LASER_RANGE_MAX` read `LASER_RANGE_MAX`.
+        """
+        import mujoco
+
+        m, d = self.model, self.data
+        mujoco.mj_kinematics(m, d)
+        site = self.index.laser_site
+        rot = d.site_xmat[site].reshape(3, 3)
+        vec = (self._laser_local @ rot.T).reshape(-1)
+        mujoco.mj_multiRay(m, d, d.site_xpos[site], vec, _LASER_GEOMGROUP, 1, -1,
+                           self._ray_geomid, self._ray_dist, None, LASER_BEAMS, LASER_RANGE_MAX)
+        dist = self._ray_dist.copy()
+        dist[(dist < 0) | (dist > LASER_RANGE_MAX)] = LASER_RANGE_MAX
+        return np.maximum(dist, LASER_RANGE_MIN)
+
+    def laser_points(self) -> np.ndarray:
+        """Returns the world positions (m) of the laser hits, (LASER_BEAMS, 3); NaN for no hit."""
+        ranges = self.laser_ranges()
+        site = self.index.laser_site
+        rot = self.data.site_xmat[site].reshape(3, 3)
+        points = self.data.site_xpos[site] + (self._laser_local * ranges[:, None]) @ rot.T
+        points[ranges >= LASER_RANGE_MAX] = np.nan
+        return points
+
+    # ---- camera -------------------------------------------------------------------------------
+    def _renderer(self, width: int, height: int, depth: bool) -> mujoco.Renderer:
+        import mujoco
+
+        key = (width, height, depth)
+        if key not in self._renderers:
+            r = mujoco.Renderer(self.model, height=height, width=width)
+            if depth:
+                r.enable_depth_rendering()
+            self._renderers[key] = r
+        return self._renderers[key]
+
+    def _render(self, width: int, height: int, depth: bool) -> np.ndarray:
+        import mujoco
+
+        if width <= 0 or height <= 0:
+            raise ValueError(f"image size must be positive, got {width}x{height}")
+        cam = self.index.camera
+        half = math.radians(HEAD_HFOV_DEG) / 2
+        saved = float(self.model.cam_fovy[cam])
+        self.model.cam_fovy[cam] = math.degrees(2 * math.atan(math.tan(half) * height / width))
+        try:
+            mujoco.mj_kinematics(self.model, self.data)
+            mujoco.mj_camlight(self.model, self.data)
+            r = self._renderer(width, height, depth)
+            vopt = mujoco.MjvOption()
+            vopt.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = 0  # no ray lines in the image
+            r.update_scene(self.data, camera=cam, scene_option=vopt)
+            return r.render().copy()
+        finally:
+            self.model.cam_fovy[cam] = saved
+
+    def head_image(self, width: int = 320, height: int = 240) -> np.ndarray:
+        """Renders the head RGB-D camera's colour image (height, width, 3) uint8, 60 deg hfov."""
+        return self._render(width, height, depth=False)
+
+    def head_depth(self, width: int = 320, height: int = 240) -> np.ndarray:
+        """Renders the head camera's depth image (height, width) in metres."""
+        return self._render(width, height, depth=True)
+
+    def close(self) -> None:
+        """Frees the offscreen renderers."""
+        for r in self._renderers.values():
+            r.close()
+        self._renderers.clear()

@@ -134,6 +134,11 @@ def test_benchmark_round_trip(name: str, tmp_path: Path) -> None:
     out = tmp_path / "again.structuredslugs"
     write_structured(spec, out)
     assert normalized(parse_file(out)) == normalized(spec)
+    text = out.read_text()
+    assert text.isascii()
+    headers = [line for line in text.splitlines() if line.startswith("[")]
+    assert headers == ["[INPUT]", "[OUTPUT]", "[ENV_INIT]", "[SYS_INIT]", "[ENV_TRANS]",
+                       "[SYS_TRANS]", "[ENV_LIVENESS]", "[SYS_LIVENESS]"]
 
 
 def test_corridor_example() -> None:

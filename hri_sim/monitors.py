@@ -185,7 +185,48 @@ def compile_expr(e: Expr) -> CheckFn:
         exec(compile(src, "<monitor>", "exec"), namespace)  # noqa: S102 - generated from the AST
         return namespace["_f"]
     except (RecursionError, MemoryError, SyntaxError):
-        return lambda c, n: evaluate(e, c, n)
+        return lambda c, n: _evaluate_iteratively(e, c, n)
+
+
+def _evaluate_iteratively(e: Expr, cur: Mapping[str, Any], nxt: Mapping[str, Any]) -> Any:
+    """Evaluates `e` with an explicit stack (for formulas too deep for recursion)."""
+    memo: dict[int, Any] = {}
+    stack: list[tuple[Expr, bool]] = [(e, False)]
+    while stack:
+        n, ready = stack.pop()
+        if id(n) in memo:
+            continue
+        if isinstance(n, BoolConst | IntConst):
+            memo[id(n)] = n.value
+        elif isinstance(n, Var):
+            memo[id(n)] = (nxt if n.primed else cur)[n.name]
+        elif not ready:
+            stack.append((n, True))
+            kids = (n.arg,) if isinstance(n, Not) else (n.left, n.right)  # type: ignore[union-attr]
+            stack.extend((k, False) for k in kids)
+        elif isinstance(n, Not):
+            memo[id(n)] = not memo[id(n.arg)]
+        else:
+            memo[id(n)] = _apply(n, memo[id(n.left)], memo[id(n.right)])
+    return memo[id(e)]
+
+
+def _apply(n: Expr, a: Any, b: Any) -> Any:
+    if isinstance(n, Add):
+        return int(a) + int(b)
+    if isinstance(n, Compare):
+        return bool(evaluate(Compare(n.op, IntConst(int(a)), IntConst(int(b))), {}))
+    op = n.op  # type: ignore[union-attr]
+    a, b = bool(a), bool(b)
+    if op == "&":
+        return a and b
+    if op == "|":
+        return a or b
+    if op == "->":
+        return (not a) or b
+    if op == "<->":
+        return a == b
+    return a != b
 
 
 # --------------------------------------------------------------------------- records

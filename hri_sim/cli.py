@@ -2,7 +2,7 @@
 
 Each subcommand lives in its own module ``hri_sim.cmd_<name>`` exposing
 ``add_arguments(parser)`` and ``run(args) -> int`` (the exit code); this module only
-dispatches. Subcommand modules are imported lazily: ``hri-sim analyze`` never loads MuJoCo.
+dispatches, importing only the selected subcommand: ``hri-sim analyze`` never loads MuJoCo.
 """
 
 from __future__ import annotations
@@ -21,24 +21,39 @@ _COMMANDS: dict[str, str] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Returns the top-level argument parser with every subcommand registered."""
+def _selected(argv: Sequence[str]) -> str | None:
+    """The subcommand named on the command line (first non-option word), if any."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in _COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+    """Returns the argument parser; only the selected subcommand's module is imported.
+
+    Args:
+        argv: The command line (without the program name), used to pick which subcommand's
+            options to load. With no subcommand only the overview is built.
+    """
     parser = argparse.ArgumentParser(
         prog="hri-sim",
         description="Human-aware work-delivery cell: synthesis, physics episodes, campaigns.",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    chosen = _selected(argv)
     for name, help_text in _COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         p.set_defaults(_module_name=f"hri_sim.cmd_{name}")
-        module = importlib.import_module(f"hri_sim.cmd_{name}")
-        module.add_arguments(p)
+        if name == chosen:
+            importlib.import_module(f"hri_sim.cmd_{name}").add_arguments(p)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the CLI and returns the process exit code."""
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         module = importlib.import_module(args._module_name)

@@ -2,7 +2,7 @@
 
 Each subcommand lives in its own module ``synthesis.cmd_<name>`` exposing
 ``add_arguments(parser)`` and ``run(args) -> int`` (the exit code); this module only
-dispatches, importing the subcommand lazily so that start-up stays fast.
+dispatches, importing only the selected subcommand so that start-up stays fast.
 
 Exit codes shared by all subcommands: 0 success / realizable, 2 input error,
 3 unrealizable (or, for ``counter``, realizable), 4 strategy refuted by ``verify``.
@@ -23,27 +23,43 @@ _COMMANDS: dict[str, str] = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Returns the top-level argument parser with every subcommand registered."""
+def _selected(argv: Sequence[str]) -> str | None:
+    """The subcommand named on the command line (first non-option word), if any."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in _COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+    """Returns the argument parser; only the selected subcommand's module is imported.
+
+    Args:
+        argv: The command line (without the program name), used to pick which subcommand's
+            options to load. With no subcommand only the overview is built.
+    """
     parser = argparse.ArgumentParser(
         prog="gr1-synth",
         description="GR(1) reactive synthesis over BDDs (Slugs-compatible).",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    chosen = _selected(argv)
     for name, help_text in _COMMANDS.items():
-        module = importlib.import_module(f"synthesis.cmd_{name}")
         p = sub.add_parser(name, help=help_text, description=help_text)
-        module.add_arguments(p)
-        p.set_defaults(_module=module)
+        p.set_defaults(_module_name=f"synthesis.cmd_{name}")
+        if name == chosen:
+            importlib.import_module(f"synthesis.cmd_{name}").add_arguments(p)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the CLI and returns the process exit code."""
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
-        return int(args._module.run(args))
+        module = importlib.import_module(args._module_name)
+        return int(module.run(args))
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from hri_sim.cmd_analyze import format_text
 from hri_sim.task_spec import Analysis, WorkCellParams, analyze
 
 _VARIANTS: dict[str, tuple[str, int]] = {
@@ -132,8 +133,31 @@ def _totals(cells: Sequence[Cell]) -> str:
     )
 
 
+_PAPER_VARIANTS: tuple[tuple[str, WorkCellParams], ...] = (
+    ("the paper's parameters", WorkCellParams.paper()),
+    ("no obstacle at t = 0 (reference README variant D)",
+     WorkCellParams(obstacles_at_start=False)),
+    ("hand full at t = 0 (variant M)", WorkCellParams(hf_init=True)),
+    ("three drop-off tries", WorkCellParams(dropoff_tries=3)),
+    ("N = 2", WorkCellParams(positions=2)),
+)
+
+
+def paper_section() -> list[str]:
+    """The realizable ranges of the paper's game and a few single changes, with explanations."""
+    out = ["## The paper's game (N = 3) and single changes", "",
+           "`hri-sim analyze` output (the first one is `hri-sim analyze` with no options). The "
+           "winning region does not depend on the initial condition, so changes to ENV_INIT "
+           "only (obstacles or a full hand at t = 0) keep Z and move the projection; the counter"
+           "strategy tables are the environment's winning plays from `synthesis.counter`.", ""]
+    for title, params in _PAPER_VARIANTS:
+        a = analyze(params, explain=title == "the paper's parameters")
+        out += [f"### {title}", "", "```", format_text(a), "```", ""]
+    return out
+
+
 def document(tables: Sequence[tuple[str, list[Cell]]], command: str) -> str:
-    """The full note: command, method, one section per variant."""
+    """The full note: command, method, the paper's game, one section per scaled variant."""
     out = [
         "# Scaling the work-delivery game beyond N = 3",
         "",
@@ -151,6 +175,7 @@ def document(tables: Sequence[tuple[str, list[Cell]]], command: str) -> str:
         "bl_max = round(26·L/30) (86.7 %), 2 drop-off tries, obstacles allowed at t = 0. "
         "'solve' is compile + fixpoint time; 'winning' counts legal states (inputs and Go) in Z.",
         "",
+        *paper_section(),
     ]
     for name, cells in tables:
         desc, _ = _VARIANTS[name]

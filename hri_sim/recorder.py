@@ -22,7 +22,12 @@ SPEC_STEP = "spec_step"  # sequence, index of the spec-level (strategy) step
 # Entity paths.
 WORLD = "world"
 BODY = "world/{group}/{body}"  # one entity per MuJoCo body, world-frame pose
-LASER = "world/robot/laser_scan"  # laser hits, world frame
+CELL = "world/cell"  # bodies that never move: floor, counters, desks, stations
+ROBOT = "world/robot"  # the HSR's links
+PEOPLE = "world/people"  # obstacle people and the worker
+ITEMS = "world/items"  # deliverables and completed work
+STATIONS = "world/stations"  # the spec's positions 0..N as labelled floor markers
+LASER = f"{ROBOT}/laser_scan"  # laser hits, world frame
 HEAD_CAMERA = "camera/head"
 PLOTS = "plots"
 BACKLOG = "plots/backlog"  # backlog in percent
@@ -34,10 +39,10 @@ WORKER_PRESENT = "plots/state/worker_present"  # 1 while the worker is at her st
 EVENTS = "events"
 
 # Body groups (second path element under /world).
-GROUP_CELL = "cell"  # static bodies: floor, counters, desks, stations
-GROUP_ROBOT = "robot"
-GROUP_PEOPLE = "people"
-GROUP_ITEMS = "items"
+GROUP_CELL = CELL.rsplit("/", 1)[1]
+GROUP_ROBOT = ROBOT.rsplit("/", 1)[1]
+GROUP_PEOPLE = PEOPLE.rsplit("/", 1)[1]
+GROUP_ITEMS = ITEMS.rsplit("/", 1)[1]
 GROUP_OTHER = "objects"
 
 _GROUP_KEYWORDS: tuple[tuple[str, tuple[str, ...]], ...] = (
@@ -141,11 +146,15 @@ def body_entity_paths(model: Any) -> dict[str, str]:
         Body name -> entity path, for every body including ``world``.
     """
     moving = moving_bodies(model)
+    names = [_name(model, "body", b) for b in range(model.nbody)]
+    short = [n.strip("/").rsplit("/", 1)[-1] or n for n in names]
     paths = {}
-    for b in range(model.nbody):
-        name = _name(model, "body", b)
-        group = _group_of(_name(model, "body", _root_of(model, b))) if moving[b] else GROUP_CELL
-        paths[name] = BODY.format(group=group, body=rr.escape_entity_path_part(name))
+    for b, name in enumerate(names):
+        group = _group_of(names[_root_of(model, b)]) if moving[b] else GROUP_CELL
+        # dm_control prefixes attached models ("hsrb/base_footprint", "person_1/"): keep the
+        # last part unless it is ambiguous, then the whole name with dots.
+        part = short[b] if short.count(short[b]) == 1 else name.strip("/").replace("/", ".")
+        paths[name] = BODY.format(group=group, body=rr.escape_entity_path_part(part))
     return paths
 
 
@@ -441,7 +450,8 @@ class Recorder:
             paths = body_entity_paths(model)
             moving = dict(zip((_name(model, "body", b) for b in range(model.nbody)),
                               moving_bodies(model), strict=True))
-            self._log_geometry(model_geometry(model), paths)
+            drawn = set(names) | {"world"}  # a body without a pose cannot be placed
+            self._log_geometry([g for g in model_geometry(model) if g.body in drawn], paths)
         else:  # no model exposed: every reported body is drawn as a moving frame
             paths = {n: BODY.format(group=_group_of(n), body=rr.escape_entity_path_part(n))
                      for n in names}
@@ -455,6 +465,7 @@ class Recorder:
         self._pose_index = np.array(keep, dtype=int)
         self._poses = _PoseBuffer([paths[names[i]] for i in keep])
         self._rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        self._log_stations(world)
         self.on_physics(world, self._t)
         self._flush(force=True)
 
@@ -573,7 +584,8 @@ class Recorder:
                                                         else present))])
 
     def _sample_laser(self, world: Any, t: float) -> None:
-        if not (hasattr(world, "laser_ranges") and hasattr(world, "base_pose")):
+        if not (hasattr(world, "laser_points") or hasattr(world, "laser_ranges")
+                and hasattr(world, "base_pose")):
             return
         self._laser.add(t, self._step, laser_points(world))
 
@@ -584,6 +596,18 @@ class Recorder:
         self._set_time(t, self._step)
         image = np.asarray(world.head_image(*self._camera_size))
         self._rec.log(HEAD_CAMERA, rr.Image(image).compress(jpeg_quality=75))
+
+    def _log_stations(self, world: Any) -> None:
+        """Marks the spec's positions 0..N on the floor (labels as in the paper)."""
+        n = getattr(getattr(world, "layout", None), "positions", None)
+        if n is None or not hasattr(world, "station_xy"):
+            return
+        xy = np.array([world.station_xy(j) for j in range(n + 1)], dtype=float)
+        labels = [f"{j} inventory" if j == 0 else f"{j} workstation" if j == n else str(j)
+                  for j in range(n + 1)]
+        self._rec.log(STATIONS, rr.Points3D(np.column_stack([xy, np.full(n + 1, 0.01)]),
+                                            radii=0.06, colors=[250, 200, 0], labels=labels,
+                                            show_labels=True), static=True)
 
     def _log_state(self, name: str, value: float) -> None:
         path = f"{STATE}/{rr.escape_entity_path_part(name)}"
@@ -631,9 +655,13 @@ def _next_tick(due: float, t: float, dt: float) -> float:
 def laser_points(world: Any, height: float = 0.2) -> np.ndarray:
     """The laser's hits in world coordinates (n, 3); misses (inf, NaN, max range) dropped.
 
-    Uses ``world.laser_pose() -> (x, y, z, yaw)`` when the world has it, else the base pose
+    Uses ``world.laser_points()`` (world frame, NaN for misses) when the world has it, else
+    ``world.laser_pose() -> (x, y, z, yaw)`` with the ranges, else the base pose
     with the scanner at ``height`` metres above the floor at the base centre.
     """
+    if hasattr(world, "laser_points"):
+        points = np.asarray(world.laser_points(), dtype=float).reshape(-1, 3)
+        return points[np.isfinite(points).all(axis=1)]
     ranges = np.asarray(world.laser_ranges(), dtype=float)
     angles = np.asarray(world.laser_angles(), dtype=float)
     if hasattr(world, "laser_pose"):

@@ -217,6 +217,20 @@ def simulate(
     return total
 
 
+def trace(spec: Spec, strategy: Any, env: EnvPolicy, steps: int, *,
+          initial_inputs: Mapping[str, Value]) -> str:
+    """A compact play: ``t:cell/BL`` per step, ``H`` when the hand is full."""
+    legal_next = Enumerator(spec.env_vars, spec.env_safety, primed=True)
+    strategy.reset()
+    cur: State = {**initial_inputs, **strategy.initial(dict(initial_inputs))}
+    cells = []
+    for t in range(steps):
+        cells.append(f"{t}:{cur['RS']}/{cur['BL']}{'H' if cur['HF'] else ''}")
+        inputs = env(cur, list(legal_next.run(cur)))
+        cur = {**inputs, **strategy.move(inputs)}
+    return " ".join(cells)
+
+
 def _initial_inputs(spec: Spec, bl: int, pick: Callable[[list[State]], State]) -> State:
     init = Enumerator(spec.env_vars, spec.env_init, primed=False)
     options = [s for s in init.run({}) if s["BL"] == bl]
@@ -239,6 +253,7 @@ class Comparison:
     nominal: dict[str, MotionStats]
     random: dict[str, MotionStats]
     verified: dict[str, str]
+    traces: dict[str, str]
 
 
 def compare(
@@ -282,7 +297,7 @@ def compare(
     lo, hi = ks[0], ks[-1]
     spec = generate(p.replace(initial_backlog=(lo, hi)))
     bl_nom = hi if nominal_bl is None else nominal_bl
-    nominal, rand, verified = {}, {}, {}
+    nominal, rand, verified, traces = {}, {}, {}, {}
     for name in strategies:
         strategy = synthesize_for(spec, name, p)
         if verify:
@@ -292,6 +307,7 @@ def compare(
             opts, key=lambda s: sum(bool(s[f"O{j}"]) for j in p.obstacle_cells)))
         nominal[name] = simulate(spec, strategy, nominal_env(p), nominal_steps,
                                  initial_inputs=init)
+        traces[name] = trace(spec, strategy, nominal_env(p), 36, initial_inputs=init)
         total = MotionStats()
         for child in np.random.default_rng(seed).spawn(episodes):
             bl = int(child.integers(lo, hi + 1))
@@ -301,7 +317,7 @@ def compare(
                                      initial_inputs=start)
         rand[name] = total
     return Comparison(p, (lo, hi), bl_nom, nominal_steps, episodes, steps, seed,
-                      nominal, rand, verified)
+                      nominal, rand, verified, traces)
 
 
 def _row(name: str, s: MotionStats) -> str:
@@ -341,6 +357,7 @@ def document(c: Comparison, command: str) -> str:
         for k in c.nominal
     )
     minimum = 2 * c.params.positions
+    traces = "\n".join(f"- `{k}`: `{v}`" for k, v in c.traces.items())
     return f"""# Motion-aware strategies for the work-delivery game
 
 Produced by:
@@ -368,14 +385,20 @@ at an intermediate cell 1..N-1 (half of an excursion like 0→1→0). At least {
 cycle are needed (0→N→0).
 
 {markdown_table(c)}
+Nominal plays from BL_init = {c.nominal_bl} (`t:cell/BL`, H = hand full):
+
+{traces}
+
 Verifier:
 
 {verified}
 
-Reading: the solver's default tie-breaking (lowest Go among the allowed moves) already waits at 0
-and at N-1 instead of moving, so with this extraction the paper's 0→1→0 detour does not occur
-(as with Slugs' default extraction in the reference README, section 6) and the motion-aware
-preferences give the same motion. The `restless` baseline, which prefers moving whenever the
+Reading: the solver's default tie-breaking (lowest Go among the allowed moves) already waits
+rather than moving back and forth (see the plays: it waits at 0, then at the intermediate cells
+until the backlog is low enough to deliver within the bound), so with this extraction the
+paper's 0→1→0 detour does not occur (as with Slugs' default extraction in the reference README,
+section 6) and the motion-aware preferences give the same motion. Nor is the paper's "does not
+wait in States 1 or 2" reproduced: waiting there is what the strategy's progress ranks allow. The `restless` baseline, which prefers moving whenever the
 strategy allows it, reproduces the detours (moves per cycle far above {minimum}); the
 preferences `Go' = RS'` and heading to the target remove them, as the paper suggested. The few
 reversals left under random environments occurred, in the plays inspected, when the robot was

@@ -266,3 +266,33 @@ def test_invalid_arguments_are_rejected(tmp_path: Path) -> None:
         R.Recorder(tmp_path / "x.rrd", pose_hz=0)
     with pytest.raises(ValueError, match="bl_max"):
         R.Recorder(tmp_path / "y.rrd", bl_max=31)
+
+
+def test_recording_of_the_real_cell(tmp_path: Path) -> None:
+    world_mod = pytest.importorskip("hri_sim.world")
+    world = world_mod.World()
+    path = tmp_path / "cell.rrd"
+    rec = R.Recorder(path, pose_hz=20.0, laser_hz=5.0)
+    rec.on_start(world)
+    for _ in range(100):  # 1 s of physics, observed every 10 ms
+        world.set_base_velocity(0.1, 0.0, 0.0)
+        world.step(5)
+        rec.on_physics(world, world.time)
+    rec.on_end({})
+    rows = read_rows(path)
+    n_moving = int(R.moving_bodies(world.model).sum())
+    robot = [p for p in rows if p.startswith("/world/robot/") and "/" not in p[13:]]
+    assert len(robot) == 14 + 1  # HSR links + the laser scan
+    assert rows["/world/robot/base_footprint"] == 1 + 20
+    assert sum(rows[p] for p in rows if p.count("/") == 3 and p.startswith("/world/")
+               and not p.startswith("/world/cell/") and p not in ("/world/robot/laser_scan",
+                                                                    "/world/stations")
+               ) == n_moving * (1 + 20)
+    assert rows["/world/cell/counter/boxes"] == 1
+    assert rows["/world/stations"] == 1
+    assert rows["/world/robot/laser_scan"] == 1 + 5
+    m = world.model
+    visible = [g for g in range(m.ngeom) if m.geom_group[g] < 3 and m.geom_type[g] != 1
+               and (m.mat_rgba[m.geom_matid[g]] if m.geom_matid[g] >= 0 else m.geom_rgba[g])[3]]
+    assert len(R.model_geometry(m)) == len(visible) > 40
+    verify(path)

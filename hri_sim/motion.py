@@ -398,7 +398,8 @@ rather than moving back and forth (see the plays: it waits at 0, then at the int
 until the backlog is low enough to deliver within the bound), so with this extraction the
 paper's 0→1→0 detour does not occur (as with Slugs' default extraction in the reference README,
 section 6) and the motion-aware preferences give the same motion. Nor is the paper's "does not
-wait in States 1 or 2" reproduced: waiting there is what the strategy's progress ranks allow. The `restless` baseline, which prefers moving whenever the
+wait in States 1 or 2" reproduced: waiting there is what the strategy's progress ranks allow.
+The `restless` baseline, which prefers moving whenever the
 strategy allows it, reproduces the detours (moves per cycle far above {minimum}); the
 preferences `Go' = RS'` and heading to the target remove them, as the paper suggested. The few
 reversals left under random environments occurred, in the plays inspected, when the robot was

@@ -89,6 +89,10 @@ def run(args: argparse.Namespace) -> int:
     except ParamsError as e:
         return fail("spec", str(e))
     text = spec_text(params)
+    if params.initial_backlog is None:
+        print("hri-sim spec: note: BL is free at t = 0, so the game is realizable only if every "
+              "initial backlog is; --initial-backlog auto writes the realizable range",
+              file=sys.stderr)
     if args.out in ("-", ""):
         sys.stdout.write(text)
         return 0

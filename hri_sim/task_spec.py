@@ -42,16 +42,16 @@ from synthesis.spec import (
 
 __all__ = [
     "Analysis",
-    "EdgeExplanation",
     "analyze",
+    "EdgeExplanation",
     "explain_edge",
-    "realizable_initial_backlogs",
-    "ParamsError",
-    "WorkCellParams",
     "format_expr",
     "generate",
+    "ParamsError",
     "parse_backlog_range",
+    "realizable_initial_backlogs",
     "spec_text",
+    "WorkCellParams",
 ]
 
 

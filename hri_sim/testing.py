@@ -44,6 +44,7 @@ from hri_sim.campaign import EpisodeTask as _Task
 
 __all__ = [
     "EpisodeBatch",
+    "physics_available",
     "EpisodeSettings",
     "assert_no_guarantee_violation",
     "episode_count",
@@ -59,6 +60,15 @@ _MARKER_HELP = ("episodes(n=100, scenario=PATH, abstract=True, controller='synth
 def pytest_configure(config: pytest.Config) -> None:
     """Registers the ``episodes`` marker."""
     config.addinivalue_line("markers", _MARKER_HELP)
+
+
+def physics_available() -> bool:
+    """True when the physics loop (``hri_sim.episode.run_episode``) can be imported."""
+    try:
+        from hri_sim import episode
+    except Exception:  # missing module or a broken optional dependency: no physics here
+        return False
+    return callable(getattr(episode, "run_episode", None))
 
 
 def episode_count(default: int) -> int:

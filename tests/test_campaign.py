@@ -1,0 +1,194 @@
+"""Campaigns: seeds, determinism across workers, summaries, CLI and the pytest plugin."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pickle
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from hri_sim import cmd_campaign
+from hri_sim.campaign import (
+    CampaignError,
+    EpisodeTask,
+    derive_seeds,
+    format_table,
+    replay_command,
+    run_campaign,
+    run_episode_task,
+)
+from hri_sim.testing import episode_count, physics_available
+
+ROOT = Path(__file__).resolve().parents[1]
+RANDOMIZED = ROOT / "scenarios" / "randomized.toml"
+SHARED = ROOT.parent / "shared"
+REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
+HAS_EPISODE = physics_available()
+
+pytestmark = pytest.mark.skipif(not RANDOMIZED.exists(), reason="scenarios/randomized.toml missing")
+
+
+def _cli(*argv: str) -> int:
+    p = argparse.ArgumentParser(prog="hri-sim campaign")
+    cmd_campaign.add_arguments(p)
+    return cmd_campaign.run(p.parse_args(list(argv)))
+
+
+def test_seeds_come_from_one_seed_sequence():
+    a = derive_seeds(5, 50)
+    assert a == derive_seeds(5, 50) and len(set(a)) == 50
+    assert a[:10] == derive_seeds(5, 10)
+    assert a != derive_seeds(6, 50)
+    with pytest.raises(CampaignError):
+        derive_seeds(-1, 3)
+
+
+def test_same_campaign_same_summary_whatever_the_workers():
+    one, r1 = run_campaign(RANDOMIZED, 120, seed=3, workers=1, abstract=True,
+                           controller="naive")
+    again, _ = run_campaign(RANDOMIZED, 120, seed=3, workers=1, abstract=True,
+                            controller="naive")
+    two, r2 = run_campaign(RANDOMIZED, 120, seed=3, workers=2, abstract=True,
+                           controller="naive", chunk_size=7)
+    assert one.to_dict(timing=False) == again.to_dict(timing=False) == two.to_dict(timing=False)
+    assert r1 == r2
+    assert two.workers == 2 and one.workers == 1
+
+
+def test_summary_has_the_contract_fields_and_names_the_violations(tmp_path):
+    out = tmp_path / "s.json"
+    assert _cli(str(RANDOMIZED), "--abstract", "--episodes", "40", "--workers", "1",
+                "--controller", "naive", "--seed", "1", "--summary", str(out)) == 0
+    d = json.loads(out.read_text())
+    for key in ("episodes", "episodes_per_second", "guarantee_violations",
+                "assumption_violations", "episodes_with_guarantee_violation", "failing_seeds"):
+        assert key in d
+    assert d["episodes"] == 40 and d["episodes_per_second"] > 0
+    assert d["guarantee_violations"] > 0 and d["episodes_with_guarantee_violation"] > 0
+    assert d["failing_seeds"] and set(d["failing_seeds"]) <= set(derive_seeds(1, 40))
+    assert any("BL'<=26" in k for k in d["by_formula"])
+    f = d["first_failures"][0]
+    assert f["formula"] == "BL' <= 26" and f["step"] >= 1
+    assert "--episode-seed" in f["replay"] and "--controller naive" in f["replay"]
+
+
+def test_the_table_shows_findings_backlog_and_throughput(capsys):
+    assert _cli(str(RANDOMIZED), "--abstract", "--episodes", "30", "--workers", "1",
+                "--controller", "naive") == 0
+    text = capsys.readouterr().out
+    assert "violated formula" in text and "Φ1" in text
+    assert "backlog: min" in text and "throughput:" in text and "episodes/s" in text
+
+
+def test_synthesized_campaign_is_clean():
+    s, results = run_campaign(RANDOMIZED, 300, seed=11, workers=1, abstract=True)
+    assert s.guarantee_violations == 0 and s.episodes_with_guarantee_violation == 0
+    assert s.assumption_violations == 0 and s.failing_seeds == ()
+    assert s.deliveries > 0 and 0 < s.backlog_min_percent <= s.backlog_max_percent <= 86.7
+    assert len(results) == 300 and [r.index for r in results] == list(range(300))
+    assert "no violations found" in format_table(s)
+
+
+def test_faults_on_are_reported(tmp_path):
+    out = tmp_path / "f.json"
+    assert _cli(str(RANDOMIZED), "--abstract", "--episodes", "60", "--workers", "1",
+                "--faults", "on", "--summary", str(out)) == 0
+    d = json.loads(out.read_text())
+    assert d["assumption_violations"] > 0 and d["episodes_with_assumption_violation"] > 0
+    assert any(k.startswith("assumption: Φd") for k in d["by_formula"])
+
+
+def test_replaying_one_episode_seed_prints_its_violations(capsys):
+    seed = derive_seeds(1, 5)[0]
+    assert _cli(str(RANDOMIZED), "--abstract", "--episode-seed", str(seed), "--workers", "1",
+                "--controller", "naive") == 0
+    text = capsys.readouterr().out
+    assert f"episode seed {seed}" in text and "BL' <= 26" in text
+
+
+def test_bad_input_gives_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[game]\npositions = 0\n")
+    assert _cli(str(bad), "--abstract", "--episodes", "3", "--workers", "1") == 2
+    err = capsys.readouterr().err
+    assert "bad.toml" in err and "positions" in err
+    assert _cli(str(tmp_path / "missing.toml"), "--abstract", "--episodes", "1") == 2
+    assert "missing.toml" in capsys.readouterr().err
+    assert _cli(str(RANDOMIZED), "--abstract", "--episodes", "-1") == 2
+    with pytest.raises(CampaignError, match="controller"):
+        run_campaign(RANDOMIZED, 1, abstract=True, controller="clever")
+
+
+def test_a_spec_file_can_be_played_directly():
+    if not REFERENCE.exists():
+        pytest.skip(f"reference spec not found at {REFERENCE}")
+    s, _ = run_campaign(REFERENCE, 50, workers=1, abstract=True)
+    assert s.guarantee_violations == 0 and s.deliveries > 0
+    naive, _ = run_campaign(REFERENCE, 20, workers=1, abstract=True, controller="naive")
+    lines = REFERENCE.read_text(encoding="utf-8").splitlines()
+    key = next(k for k in naive.by_formula if "G BL'<=26" in k)
+    line = int(key.rsplit("line ", 1)[1].rstrip(")"))
+    assert lines[line - 1].strip() == "BL' <= 26"
+    with pytest.raises(CampaignError, match="physics"):
+        run_campaign(REFERENCE, 1, workers=1, abstract=False)
+
+
+def test_the_episode_call_is_pure_and_picklable():
+    task = EpisodeTask(str(RANDOMIZED), seed=77, abstract=True, controller="naive")
+    a = run_episode_task(pickle.loads(pickle.dumps(task)))
+    assert a == run_episode_task(task)
+    assert pickle.loads(pickle.dumps(a)) == a
+
+
+def test_replay_commands():
+    assert replay_command("s.toml", 5) == "hri-sim run s.toml --seed 5"
+    assert replay_command("s.toml", 5, "naive") == "hri-sim run s.toml --seed 5 --controller naive"
+    assert "--abstract --episode-seed 5" in replay_command("s.toml", 5, abstract=True)
+
+
+def test_hri_episodes_overrides_the_count(monkeypatch):
+    monkeypatch.delenv("HRI_EPISODES", raising=False)
+    assert episode_count(7) == 7
+    monkeypatch.setenv("HRI_EPISODES", "5000")
+    assert episode_count(7) == 5000
+    monkeypatch.setenv("HRI_EPISODES", "lots")
+    with pytest.raises(pytest.UsageError, match="HRI_EPISODES"):
+        episode_count(7)
+
+
+def test_plugin_failure_names_seed_step_formula_and_replay(pytester):
+    pytester.makepyfile(test_user=textwrap.dedent(f"""
+        import pytest
+        from hri_sim.testing import assert_no_guarantee_violation, physics_available
+
+        @pytest.mark.episodes(n=20, scenario={str(RANDOMIZED)!r}, abstract=True,
+                              controller="naive")
+        def test_batch(episodes):
+            episodes.assert_no_guarantee_violations()
+
+        @pytest.mark.episodes(n=3, scenario={str(RANDOMIZED)!r}, controller="naive")
+        def test_each(episode):
+            assert_no_guarantee_violation(episode)
+
+        @pytest.mark.episodes(n=3, scenario={str(RANDOMIZED)!r})
+        def test_clean(episode):
+            assert_no_guarantee_violation(episode)
+    """))
+    result = pytester.runpytest_inprocess("-p", "hri_sim.testing", "-q", "-p", "no:cacheprovider")
+    result.assert_outcomes(failed=4, passed=3)
+    out = result.stdout.str()
+    seed = derive_seeds(0, 3)[0]
+    assert f"test_each[seed{seed}]" in out
+    assert "guarantee violated in abstract episode seed" in out
+    assert "BL' <= 26" in out and "BL'=" in out and "step " in out
+    assert "replay: hri-sim campaign" in out and "in physics: hri-sim run" in out
+
+
+@pytest.mark.skipif(not HAS_EPISODE, reason="hri_sim.episode (physics loop) not available yet")
+def test_physics_campaign_speeds_up_with_workers():
+    s, results = run_campaign(RANDOMIZED, 2, seed=0, workers=2, duration=60.0)
+    assert s.mode == "physics" and s.episodes == 2
+    assert all(r.sim_seconds > 0 for r in results)

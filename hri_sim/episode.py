@@ -1,0 +1,713 @@
+"""The closed loop: one seeded episode of a scenario, physics and strategy in step.
+
+Rates (``[timing]``): the physics steps every ``physics_dt`` (MuJoCo, ``World.step``), the
+control tick every ``control_dt`` (an integer number of physics steps, run in one
+``mj_step(nstep=k)`` batch), and a spec step whenever the executive completes the commanded
+action (at least t_d, an integer number of control ticks). At each spec-step boundary the
+percepts become the spec inputs (``hri_sim.propositions``), the controller picks the next ``Go``,
+the monitors check the transition, and the executive starts the next action.
+
+Randomness: one ``numpy.random.Generator`` seeded with the episode seed; its children (``spawn``)
+drive, in this order, the episode's initial draws (initial backlog, worker rate), the obstacle
+people, the worker's breaks, the backlog noise and the drop-off failures. Same scenario and seed
+-> the same episode, bit for bit (only ``wall_seconds`` differs).
+
+Observers (the recorder is one; every callback is optional):
+
+* ``on_start(world)``: once, after the world is reset, before the first spec step.
+* ``on_physics(world, t)``: every ``observer_dt`` seconds of simulated time ``t`` (float, s),
+  after the physics steps of that control tick.
+* ``on_spec_step(record)``: at each spec step, with a :class:`SpecStepRecord` (step 0 is the
+  initial state): ``step``, ``time``, ``inputs`` (dict), ``outputs`` (``{"Go": int}``),
+  ``backlog_percent``, ``action`` (the plan of the step now starting), ``duration`` (of the step
+  that just ended), ``violations`` (tuple of monitor records as dicts), ``mode``
+  (``"strategy"``, ``"naive"`` or ``"fallback"``).
+* ``on_event(kind, text, level)``: ``kind`` in ``action``, ``skill``, ``dropoff``, ``pickup``,
+  ``delivery``, ``worker``, ``people``, ``executive``, ``monitor``, ``controller``; ``level`` in
+  ``debug``, ``info``, ``warn``, ``error``.
+* ``on_end(summary)``: once, with the :class:`EpisodeSummary`.
+
+The synthesized controller is ``synthesis.strategy.synthesize(task_spec.generate(params))``,
+solved once per parameters in a process and shared (each episode gets its own strategy memory);
+``naive`` is :class:`hri_sim.naive.NaiveController`. After an assumption violation the
+synthesized strategy has no defined move; the episode then drives a fallback (return to the
+Inventory, keep the worker supplied) and restarts the strategy as soon as the inputs satisfy
+ENV_INIT again, and the monitors keep reporting.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time as _time
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from hri_sim import propositions
+from hri_sim.backlog import BacklogParams, BacklogState
+from hri_sim.executive import Executive, StepPlan
+from hri_sim.scenario import CONTROLLERS, Scenario
+from hri_sim.skills import Skills
+from hri_sim.task_spec import WorkCellParams, generate
+
+__all__ = [
+    "Episode",
+    "EpisodeSummary",
+    "SpecStepRecord",
+    "controller_for",
+    "run_episode",
+]
+
+_WALK_SPEED = 1.0  # m/s of a crossing person
+_STAND_OFFSET = 0.0  # m from the corridor axis where a crossing person stands
+
+
+# --------------------------------------------------------------------------- records
+
+
+@dataclass(frozen=True)
+class SpecStepRecord:
+    """One spec step as the observers and the trace see it.
+
+    Attributes:
+        step: Index (0 = initial state).
+        time: Simulated time at the boundary, s.
+        inputs: The spec inputs observed.
+        outputs: The controller's outputs (``{"Go": cell}``).
+        backlog_percent: The quantized backlog in percent.
+        action: The plan of the step now starting.
+        duration: Active duration of the step that just ended, s (0 at step 0).
+        paused: Seconds that step was held because the worker was away.
+        violations: Monitor findings on this transition (``Violation.to_dict()``).
+        mode: Which controller chose the outputs.
+    """
+
+    step: int
+    time: float
+    inputs: dict[str, int | bool]
+    outputs: dict[str, int | bool]
+    backlog_percent: float
+    action: str = ""
+    duration: float = 0.0
+    paused: float = 0.0
+    violations: tuple[dict[str, Any], ...] = ()
+    mode: str = "strategy"
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class EpisodeSummary:
+    """The outcome of one episode (picklable, JSON-ready via :meth:`to_dict`).
+
+    Attributes:
+        scenario: Scenario name.
+        seed: Episode seed.
+        controller: ``"synthesized"`` or ``"naive"``.
+        sim_seconds: Simulated time, s.
+        wall_seconds: Wall-clock time of the loop, s (the only non-deterministic field).
+        physics_steps: MuJoCo steps taken.
+        spec_steps: Completed spec steps (transitions).
+        deliveries: Deliverables handed over.
+        pickups: Completed work taken from the worker.
+        dropoffs: Completed work released on the counter.
+        dropoff_tries: Drop-off tries made.
+        failed_tries: Tries that failed (no counter contact within the timeout).
+        backlog_min_percent: Lowest quantized backlog seen, percent.
+        backlog_max_percent: Highest quantized backlog seen, percent.
+        guarantee_violations: Monitor records of broken guarantees.
+        assumption_violations: Monitor records of broken assumptions.
+        fallback_steps: Steps chosen by the fallback after an assumption violation.
+        worker_away_seconds: Time the worker was away.
+        trace: Every spec step (``SpecStepRecord.to_dict()``).
+    """
+
+    scenario: str
+    seed: int
+    controller: str
+    sim_seconds: float
+    wall_seconds: float
+    physics_steps: int
+    spec_steps: int
+    deliveries: int
+    pickups: int
+    dropoffs: int
+    dropoff_tries: int
+    failed_tries: int
+    backlog_min_percent: float
+    backlog_max_percent: float
+    guarantee_violations: tuple[dict[str, Any], ...] = ()
+    assumption_violations: tuple[dict[str, Any], ...] = ()
+    fallback_steps: int = 0
+    worker_away_seconds: float = 0.0
+    trace: tuple[dict[str, Any], ...] = field(default=(), repr=False)
+
+    def to_dict(self, *, trace: bool = True) -> dict[str, Any]:
+        """A JSON-ready dict (optionally without the per-step trace)."""
+        out = asdict(self)
+        out["guarantee_violations"] = list(self.guarantee_violations)
+        out["assumption_violations"] = list(self.assumption_violations)
+        out["trace"] = list(self.trace) if trace else []
+        return out
+
+    def deterministic(self) -> dict[str, Any]:
+        """Everything except the wall time (for determinism checks)."""
+        out = self.to_dict()
+        del out["wall_seconds"]
+        return out
+
+
+# --------------------------------------------------------------------------- controllers
+
+
+@functools.lru_cache(maxsize=16)
+def _solved(params: WorkCellParams) -> Any:
+    """The synthesized strategy for a game (solved once per parameters in this process)."""
+    from synthesis.strategy import synthesize
+
+    return synthesize(generate(params))
+
+
+def controller_for(params: WorkCellParams, kind: str) -> Any:
+    """A fresh controller (own memory) for the game.
+
+    Args:
+        params: The game.
+        kind: ``"synthesized"`` or ``"naive"``.
+
+    Raises:
+        ValueError: Unknown kind.
+    """
+    if kind == "synthesized":
+        from synthesis.strategy import Strategy
+
+        return Strategy(_solved(params).transducer)
+    if kind == "naive":
+        from hri_sim.naive import NaiveController
+
+        return NaiveController.for_spec(generate(params))
+    raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)}, got {kind!r}")
+
+
+def _monitor(params: WorkCellParams) -> Any:
+    from hri_sim.monitors import Monitor, default_response_bound
+
+    spec = generate(params)
+    bound = default_response_bound(spec, _solved(params).transducer.solution)
+    return Monitor(spec, response_bound=bound)
+
+
+# --------------------------------------------------------------------------- people
+
+
+@dataclass
+class _Person:
+    name: str
+    home: tuple[float, float]
+    cell: int
+    xy: tuple[float, float]
+    target: tuple[float, float]
+    phase: str = "parked"  # parked | entering | standing | leaving
+    steps_left: int = 0
+
+
+class _People:
+    """Obstacle people crossing the corridor, gated by spec steps so Φd1/Φd2 hold.
+
+    A crossing into cell j starts at the beginning of a spec step in which the robot is neither
+    in j nor commanded to j and no one is in j; the person walks in (1 m/s), stands in j at the
+    next boundary, and leaves at the start of the following step (Φd2). Faults may make a
+    person stay a second step, or walk into the robot's target cell.
+    """
+
+    def __init__(self, scenario: Scenario, world: Any, rng: np.random.Generator,
+                 emit: Any) -> None:
+        layout = scenario.cell
+        self.world, self.rng, self.emit = world, rng, emit
+        cells = layout.corridor_cells or ()
+        self.people: list[_Person] = []
+        for k, name in enumerate(layout.people or ()):
+            if not cells:
+                break
+            home = tuple(layout.home_park_xy(name))
+            cell = cells[k % len(cells)]
+            self.people.append(_Person(name, home, cell, home, home))  # type: ignore[arg-type]
+        self.pending = [(c.time, c.cell) for c in scenario.people.crossings]
+        self.rate = scenario.people.rate_per_step
+        self.cells = cells
+        self.long_block = scenario.faults.active("long_block_prob")
+        self.intrude = scenario.faults.active("intrude_target_prob")
+        self.moving: list[_Person] = []
+
+    def _free(self, cell: int) -> _Person | None:
+        if any(p.cell == cell and p.phase != "parked" for p in self.people):
+            return None
+        return next((p for p in self.people if p.cell == cell and p.phase == "parked"), None)
+
+    def _enter(self, p: _Person, steps: int, why: str) -> None:
+        x, _ = self.world.station_xy(p.cell)
+        p.phase, p.steps_left = "entering", steps
+        p.target = (x, self.world.station_xy(p.cell)[1] + _STAND_OFFSET)
+        self.moving.append(p)
+        self.emit("people", f"{p.name} walks into cell {p.cell} ({why})", "info")
+
+    def on_step_begin(self, rs: int, go: int, now: float) -> None:
+        """Starts and ends crossings at the beginning of a spec step."""
+        for p in self.people:
+            if p.phase in ("entering", "standing"):
+                p.steps_left -= 1
+                if p.steps_left <= 0:
+                    p.phase, p.target = "leaving", p.home
+                    if p not in self.moving:
+                        self.moving.append(p)
+        wanted: list[tuple[int, str]] = []
+        keep = []
+        for t, cell in self.pending:
+            if t <= now + 1e-9:
+                wanted.append((cell, "scheduled"))
+            keep.append((t, cell))
+        for cell in self.cells:  # one draw per cell and step, whatever happens
+            if self.rate > 0 and self.rng.random() < self.rate:
+                wanted.append((cell, "random"))
+        started: set[int] = set()
+        for cell, why in wanted:
+            if cell in started or cell in (rs, go):
+                continue
+            p = self._free(cell)
+            if p is None:
+                continue
+            steps = 2 if (self.long_block > 0 and self.rng.random() < self.long_block) else 1
+            self._enter(p, steps, why + (", stays 2 steps: fault" if steps > 1 else ""))
+            started.add(cell)
+            if why == "scheduled":
+                keep.remove(next(k for k in keep if k[1] == cell and k[0] <= now + 1e-9))
+        self.pending = keep
+        if self.intrude > 0 and go in self.cells and go != rs and self.rng.random() < self.intrude:
+            p = self._free(go)
+            if p is not None:
+                self._enter(p, 1, "into the robot's target cell: fault")
+
+    def tick(self, dt: float) -> None:
+        """Moves walking people toward their targets (mocap poses)."""
+        if not self.moving:
+            return
+        still = []
+        for p in self.moving:
+            dx, dy = p.target[0] - p.xy[0], p.target[1] - p.xy[1]
+            d = math.hypot(dx, dy)
+            step = _WALK_SPEED * dt
+            if d <= step:
+                p.xy = p.target
+                p.phase = "standing" if p.phase == "entering" else "parked"
+            else:
+                p.xy = (p.xy[0] + dx / d * step, p.xy[1] + dy / d * step)
+                still.append(p)
+            yaw = math.atan2(dy, dx) if d > 1e-9 else 0.0
+            self.world.set_person_pose(p.name, p.xy[0], p.xy[1], yaw)
+        self.moving = still
+
+    def camera_points(self) -> np.ndarray:
+        """Floor positions (k, 2) of people in the corridor (for the head-camera view)."""
+        pts = [p.xy for p in self.people if p.phase != "parked"]
+        return np.asarray(pts, dtype=float).reshape(-1, 2)
+
+
+# --------------------------------------------------------------------------- worker breaks
+
+
+def _breaks(scenario: Scenario, duration: float, rng: np.random.Generator
+            ) -> tuple[tuple[float, float], ...]:
+    """The worker's absences as (start, end) intervals: scripted plus random ones."""
+    out = [(b.start, b.start + b.duration) for b in scenario.worker.breaks]
+    lo, hi = scenario.worker.random_break_duration
+    for _ in range(scenario.worker.random_breaks):
+        length = float(rng.uniform(lo, hi)) if hi > lo else lo
+        latest = max(60.0, duration - length - 60.0)
+        start = float(rng.uniform(60.0, latest)) if latest > 60.0 else 60.0
+        out.append((start, start + length))
+    return tuple(sorted(out))
+
+
+# --------------------------------------------------------------------------- the episode
+
+
+class Episode:
+    """One episode, steppable one spec step at a time (used by :func:`run_episode` and the
+    ``dm_env`` adapter).
+
+    Call :meth:`start` (returns the initial inputs), then alternately :meth:`commit` (the
+    outputs chosen for the current inputs) and :meth:`advance` (runs physics until the next
+    boundary; returns its inputs, or None when the duration is over).
+
+    Args:
+        scenario: The scenario.
+        seed: Episode seed.
+        duration: Simulated seconds (None: the scenario's).
+        observers: Observer objects (see the module docstring).
+    """
+
+    def __init__(self, scenario: Scenario, *, seed: int, duration: float | None = None,
+                 observers: Sequence[Any] = ()) -> None:
+        from hri_sim.world import World
+
+        self.scenario = scenario
+        self.seed = int(seed)
+        self.duration = float(scenario.episode.duration if duration is None else duration)
+        self.observers = tuple(observers)
+        timing = scenario.timing
+        self.timing = timing
+        self.params = scenario.game
+        rng = np.random.default_rng(self.seed)
+        r_init, r_people, r_breaks, r_backlog, r_dropoff = rng.spawn(5)
+        self.world = World(scenario.cell, timestep=timing.physics_dt)
+        self.substeps = timing.substeps
+        self.observer_every = max(1, round(timing.observer_dt / timing.control_dt))
+        lo, hi = scenario.worker.initial_backlog_percent
+        init_percent = float(r_init.uniform(lo, hi)) if hi > lo else lo
+        init_units = self.params.percent_to_units(init_percent)
+        rlo, rhi = scenario.worker.rate
+        rate = float(r_init.uniform(rlo, rhi)) if rhi > rlo else rlo
+        self.backlog_params = BacklogParams(
+            initial_percent=100.0 * init_units / self.params.levels,
+            gamma_percent=rate * scenario.faults.active("worker_speedup") * 100.0
+            / self.params.levels,
+            t_d=timing.t_d,
+            delta_percent=min(100.0, 100.0 * self.params.delta / self.params.levels),
+            noise=scenario.worker.noise,
+            levels=self.params.levels,
+        )
+        self.r_backlog, self.r_dropoff = r_backlog, r_dropoff
+        self.backlog: BacklogState = self.backlog_params.initial(r_backlog)
+        self.breaks = _breaks(scenario, self.duration, r_breaks)
+        self.people = _People(scenario, self.world, r_people, self._emit)
+        self.boxes = propositions.CellBoxes.from_stations(
+            [self.world.station_xy(j) for j in range(self.params.positions + 1)],
+            half_width=scenario.cell.corridor_half_width)
+        self.skills = Skills(self.world, self._laser, scenario.cell.work_items,
+                             scenario.cell.deliverables, self._emit, on_deliver=self.deliver)
+        self.executive = Executive(
+            self.skills, positions=self.params.positions, t_d=timing.t_d,
+            move_decrease=self.params.move_decrease, dropoff_timeout=timing.dropoff_timeout,
+            head_check_period=timing.head_check_period, fail_try=self._fail_try,
+            emit=self._emit)
+        self.monitor = _monitor(self.params)
+        self.state: dict[str, int | bool] | None = None
+        self.step_index = 0
+        self.records: list[SpecStepRecord] = []
+        self.physics_steps = 0
+        self.ticks = 0
+        self.bl_seen: list[int] = []
+        self.tries = 0
+        self.failed = 0
+        self.worker_away = 0.0
+        self._worker_present = True
+        self._last_boundary = 0.0
+        self._pending_inputs: dict[str, int | bool] | None = None
+        self._pending_result: Any = None
+
+    # ---- helpers ----------------------------------------------------------------------
+
+    def _emit(self, kind: str, text: str, level: str = "info") -> None:
+        for o in self.observers:
+            f = getattr(o, "on_event", None)
+            if f is not None:
+                f(kind, text, level)
+
+    def _laser(self) -> np.ndarray:
+        return propositions.laser_hits_xy(self.world)
+
+    def _fail_try(self, first_index: int, try_number: int) -> bool:
+        """Whether this drop-off try misses (scripted, random, or a fault on later tries)."""
+        if try_number == 1:
+            draw = self.r_dropoff.random()
+            return first_index in self.scenario.dropoff.fail_tries or (
+                draw < self.scenario.dropoff.failure_prob)
+        p = self.scenario.faults.active("double_failure_prob")
+        return p > 0 and self.r_dropoff.random() < p
+
+    def _worker_should_be_present(self, t: float) -> bool:
+        return not any(a <= t < b for a, b in self.breaks)
+
+    def _observe(self, result: Any) -> dict[str, int | bool]:
+        """The spec inputs now (percepts -> propositions)."""
+        bl = self.backlog_params.quantize(self.backlog)
+        p = propositions.percepts(
+            self.world,
+            completed_items=frozenset(self.scenario.cell.work_items),
+            backlog_units=bl,
+            dropoff_success=None if result is None else result.dropoff_success,
+            try_number=0 if result is None else result.try_number,
+            previous_backlog=None if self.state is None else int(self.state["BL"]),
+        )
+        inputs = propositions.spec_inputs(p, self.boxes, self.params.dropoff_tries)
+        blind = self._laser_blind_cells()
+        if blind:
+            seen = self.boxes.occupied(self._camera_people())
+            for j in blind:
+                inputs[f"O{j}"] = seen[j - 1]
+        return inputs
+
+    def _laser_blind_cells(self) -> list[int]:
+        """Corridor cells outside the base laser's field of view (then the head camera looks)."""
+        x, y, yaw = self.world.base_pose()
+        out = []
+        for j in range(1, self.params.positions):
+            sx, sy = self.boxes.stations[j]
+            if math.hypot(sx - x, sy - y) < 0.3:
+                continue
+            bearing = math.atan2(sy - y, sx - x)
+            if abs(math.atan2(math.sin(bearing - yaw), math.cos(bearing - yaw))) > 2.0:
+                out.append(j)
+        return out
+
+    def _camera_people(self) -> np.ndarray:
+        """People inside the head camera's field of view (a stand-in for person detection)."""
+        x, y, yaw = self.world.base_pose()
+        pan = self.world.robot.head_joint_positions()["head_pan_joint"]
+        pts = self.people.camera_points()
+        if len(pts) == 0:
+            return pts
+        ang = np.arctan2(pts[:, 1] - y, pts[:, 0] - x) - (yaw + pan)
+        ang = np.arctan2(np.sin(ang), np.cos(ang))
+        return pts[np.abs(ang) <= math.radians(30.0)]
+
+    # ---- the step protocol ------------------------------------------------------------
+
+    def start(self) -> dict[str, int | bool]:
+        """Resets bookkeeping, calls ``on_start``, and returns the initial inputs."""
+        for o in self.observers:
+            f = getattr(o, "on_start", None)
+            if f is not None:
+                f(self.world)
+        self._wall0 = _time.perf_counter()
+        self._pending_inputs = self._observe(None)
+        self._pending_result = None
+        return dict(self._pending_inputs)
+
+    def commit(self, outputs: Mapping[str, int | bool], mode: str = "strategy") -> StepPlan:
+        """Records the current step (inputs + outputs), runs the monitors, starts the action."""
+        inputs = self._pending_inputs
+        if inputs is None:
+            raise RuntimeError("commit() without pending inputs: call start() or advance()")
+        state = {**inputs, **{k: int(v) for k, v in outputs.items()}}
+        t = self.world.time
+        if self.state is None:
+            found = self.monitor.check_init(state, t)
+        else:
+            found = self.monitor.check_step(self.state, state, self.step_index, t)
+        for v in found:
+            level = "warn" if v.kind == "assumption" else "error"
+            self._emit("monitor", v.describe(), level)
+        result = self._pending_result
+        plan = self.executive.begin(state, int(state["Go"]))
+        if plan.try_number:
+            self.tries += 1
+        self.people.on_step_begin(int(state["RS"]), int(state["Go"]), t)
+        record = SpecStepRecord(
+            step=self.step_index, time=t, inputs=dict(inputs),
+            outputs={k: int(v) for k, v in outputs.items()},
+            backlog_percent=100.0 * int(inputs["BL"]) / self.params.levels,
+            action=plan.describe(),
+            duration=0.0 if result is None else result.active_time,
+            paused=0.0 if result is None else result.paused_time,
+            violations=tuple(v.to_dict() for v in found), mode=mode)
+        self.records.append(record)
+        self.bl_seen.append(int(inputs["BL"]))
+        for o in self.observers:
+            f = getattr(o, "on_spec_step", None)
+            if f is not None:
+                f(record)
+        self.state = state
+        self._pending_inputs = None
+        return plan
+
+    def advance(self) -> dict[str, int | bool] | None:
+        """Runs ticks and physics until the next boundary; returns its inputs (None at the end)."""
+        dt = self.timing.control_dt
+        ex = self.executive
+        while True:
+            if self.world.time >= self.duration - 1e-9:
+                return None
+            if ex.done:
+                if ex.check_worker(dt):
+                    result = ex.result
+                    if result is not None and result.try_number and not result.dropoff_success:
+                        self.failed += 1
+                    self._pending_result = result
+                    self._pending_inputs = self._observe(result)
+                    self.step_index += 1
+                    return dict(self._pending_inputs)
+            else:
+                ex.tick(dt)
+            self._tick_world(dt)
+
+    def _tick_world(self, dt: float) -> None:
+        """Humans, backlog and physics for one control tick."""
+        t = self.world.time
+        present = self._worker_should_be_present(t)
+        if present != self._worker_present:
+            self._worker_present = present
+            self.world.set_person_present(self.scenario.cell.worker, present)
+            self._emit("worker", "the worker leaves for a break" if not present
+                       else "the worker is back at her desk", "info")
+        if not present:
+            self.worker_away += dt
+        self.people.tick(dt)
+        result = self.executive.result
+        frozen = result is not None and result.plan.backlog_frozen and not self.executive.done
+        self.backlog = self.backlog_params.step(
+            self.backlog, dt, self.r_backlog, robot_present=frozen, worker_present=present)
+        self.world.step(self.substeps)
+        self.physics_steps += self.substeps
+        self.ticks += 1
+        if self.ticks % self.observer_every == 0:
+            for o in self.observers:
+                f = getattr(o, "on_physics", None)
+                if f is not None:
+                    f(self.world, self.world.time)
+
+    def deliver(self) -> None:
+        """The backlog refill when a deliverable is handed over (called by the skill hook)."""
+        self.backlog = self.backlog_params.deliver(self.backlog)
+
+    def summary(self, controller: str) -> EpisodeSummary:
+        """The summary so far (calls no observer)."""
+        violations = self.monitor.violations
+        bl = self.bl_seen or [0]
+        counts = self.skills.counts
+        return EpisodeSummary(
+            scenario=self.scenario.name, seed=self.seed, controller=controller,
+            sim_seconds=self.world.time,
+            wall_seconds=_time.perf_counter() - getattr(self, "_wall0", _time.perf_counter()),
+            physics_steps=self.physics_steps, spec_steps=max(0, len(self.records) - 1),
+            deliveries=counts["deliveries"], pickups=counts["pickups"],
+            dropoffs=counts["dropoffs"], dropoff_tries=self.tries, failed_tries=self.failed,
+            backlog_min_percent=100.0 * min(bl) / self.params.levels,
+            backlog_max_percent=100.0 * max(bl) / self.params.levels,
+            guarantee_violations=tuple(v.to_dict() for v in violations
+                                       if v.kind == "guarantee"),
+            assumption_violations=tuple(v.to_dict() for v in violations
+                                        if v.kind == "assumption"),
+            fallback_steps=sum(1 for r in self.records if r.mode == "fallback"),
+            worker_away_seconds=self.worker_away,
+            trace=tuple(r.to_dict() for r in self.records),
+        )
+
+    def end(self, summary: EpisodeSummary) -> None:
+        """Calls ``on_end`` on the observers and frees the world's renderers."""
+        for o in self.observers:
+            f = getattr(o, "on_end", None)
+            if f is not None:
+                f(summary)
+        self.world.close()
+
+
+# --------------------------------------------------------------------------- running
+
+
+class _Driver:
+    """Chooses outputs each step: the controller, or the fallback after an assumption broke."""
+
+    def __init__(self, episode: Episode, kind: str) -> None:
+        self.episode = episode
+        self.kind = kind
+        self.controller = controller_for(episode.params, kind)
+        self.mode = "strategy" if kind == "synthesized" else "naive"
+        self.broken = False
+
+    def first(self, inputs: Mapping[str, Any]) -> tuple[dict[str, int], str]:
+        """Outputs for the initial inputs."""
+        try:
+            return dict(self.controller.initial(inputs)), self.mode
+        except Exception as e:  # noqa: BLE001 - AssumptionViolation or no winning output
+            return self._break(inputs, e)
+
+    def next(self, inputs: Mapping[str, Any]) -> tuple[dict[str, int], str]:
+        """Outputs for the next inputs."""
+        if not self.broken:
+            try:
+                return dict(self.controller.move(inputs)), self.mode
+            except (RuntimeError, ValueError) as e:
+                return self._break(inputs, e)
+            except Exception as e:  # noqa: BLE001 - strategy.AssumptionViolation
+                if type(e).__name__ != "AssumptionViolation":
+                    raise
+                return self._break(inputs, e)
+        if int(inputs["RS"]) == 0 and not inputs["HF"]:
+            try:
+                self.controller.reset()
+                out = dict(self.controller.initial(inputs))
+            except Exception:  # noqa: BLE001 - ENV_INIT not met yet / not winning
+                pass
+            else:
+                self.broken = False
+                self.episode._emit("controller", "strategy restarted from ENV_INIT", "warn")
+                return out, self.mode
+        return _fallback(inputs, self.episode.params), "fallback"
+
+    def _break(self, inputs: Mapping[str, Any], e: Exception) -> tuple[dict[str, int], str]:
+        if not self.broken:
+            self.episode._emit("controller", f"strategy stopped: {e}; fallback until ENV_INIT "
+                               "holds again", "warn")
+        self.broken = True
+        return _fallback(inputs, self.episode.params), "fallback"
+
+
+def _fallback(inputs: Mapping[str, Any], params: WorkCellParams) -> dict[str, int]:
+    """A safe move after the assumptions broke: one legal cell toward the Inventory with a full
+    hand or a comfortable backlog (to restart the strategy there), toward the worker when her
+    backlog runs low; never into a cell where a person is seen."""
+    n = params.positions
+    here = int(inputs["RS"])
+    low = params.initial_backlog[0] if params.initial_backlog else params.bl_max // 3
+    target = 0 if (inputs["HF"] or int(inputs["BL"]) >= low) else n
+    if here == target:
+        return {"Go": here}
+    nxt = here + (1 if target > here else -1)
+    if 1 <= nxt < n and inputs.get(f"O{nxt}", False):
+        return {"Go": here}
+    return {"Go": nxt}
+
+
+def run_episode(scenario: Scenario, *, seed: int, duration: float | None = None,
+                controller: str = "synthesized", observers: Sequence[Any] = ()
+                ) -> EpisodeSummary:
+    """Runs one episode in physics and returns its summary.
+
+    A pure function of (scenario, seed, duration, controller) apart from ``wall_seconds`` and
+    the observers' side effects; picklable arguments and result, so it maps directly onto
+    process pools or Ray/Dask tasks.
+
+    Args:
+        scenario: The scenario (``hri_sim.scenario.load``).
+        seed: Episode seed.
+        duration: Simulated seconds (None: the scenario's ``[episode] duration``).
+        controller: ``"synthesized"`` (the GR(1) strategy) or ``"naive"``.
+        observers: Objects with any of ``on_start``, ``on_physics``, ``on_spec_step``,
+            ``on_event``, ``on_end`` (see the module docstring).
+
+    Returns:
+        The :class:`EpisodeSummary`.
+
+    Raises:
+        ValueError: Unknown controller.
+        synthesis.strategy.Unrealizable: The scenario's game has no winning strategy.
+    """
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)}, got {controller!r}")
+    episode = Episode(scenario, seed=seed, duration=duration, observers=observers)
+    driver = _Driver(episode, controller)
+    inputs: dict[str, int | bool] | None = episode.start()
+    outputs, mode = driver.first(inputs)
+    episode.commit(outputs, mode)
+    while (inputs := episode.advance()) is not None:
+        outputs, mode = driver.next(inputs)
+        episode.commit(outputs, mode)
+    summary = episode.summary(controller)
+    episode.end(summary)
+    return summary

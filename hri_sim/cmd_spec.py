@@ -57,17 +57,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Registers ``hri-sim spec`` options."""
     add_param_arguments(parser)
     parser.add_argument(
-        "--initial-backlog", default=None, metavar="LO..HI|K|auto",
+        "--initial-backlog", default=None, metavar="LO..HI|K|auto|free",
         help="ENV_INIT range of BL in units; 'auto' = the realizable set computed by the "
-             "solver (must be one interval); default: BL free at t = 0",
+             "solver (must be one interval), as in the paper's file; 'free' leaves BL "
+             "unconstrained at t = 0; default: auto, or free (with a note) when no initial "
+             "backlog is realizable",
     )
     parser.add_argument("--out", "-o", default="-", metavar="FILE.structuredslugs",
                         help="output file ('-' or omitted: standard output)")
 
 
 def _resolve_initial(params: WorkCellParams, setting: str | None) -> WorkCellParams:
-    if setting is None:
-        return params
+    if setting is None or setting.strip().lower() == "free":
+        return params.replace(initial_backlog=None)
     if setting.strip().lower() != "auto":
         return params.replace(initial_backlog=parse_backlog_range(setting, "--initial-backlog"))
     from hri_sim.task_spec import analyze
@@ -85,14 +87,20 @@ def run(args: argparse.Namespace) -> int:
     from hri_sim.task_spec import spec_text
 
     try:
-        params = _resolve_initial(params_from_args(args), args.initial_backlog)
+        params = params_from_args(args)
+        try:
+            params = _resolve_initial(params, args.initial_backlog or "auto")
+        except ParamsError:
+            if args.initial_backlog is not None:
+                raise
+            params = params.replace(initial_backlog=None)
     except ParamsError as e:
         return fail("spec", str(e))
     text = spec_text(params)
     if params.initial_backlog is None:
-        print("hri-sim spec: note: BL is free at t = 0, so the game is realizable only if every "
-              "initial backlog is; --initial-backlog auto writes the realizable range",
-              file=sys.stderr)
+        print("hri-sim spec: note: BL is free at t = 0 (no initial backlog is realizable, or "
+              "--initial-backlog free), so the game is "
+              "realizable only if every initial backlog is", file=sys.stderr)
     if args.out in ("-", ""):
         sys.stdout.write(text)
         return 0

@@ -321,6 +321,16 @@ class Robot:
         dist[(dist < 0) | (dist > LASER_RANGE_MAX)] = LASER_RANGE_MAX
         return np.maximum(dist, LASER_RANGE_MIN)
 
+    def laser_pose(self) -> tuple[float, float, float, float]:
+        """Returns the laser site's world pose (x, y, z, yaw) (m, rad)."""
+        import mujoco
+
+        mujoco.mj_kinematics(self.model, self.data)
+        site = self.index.laser_site
+        x, y, z = (float(v) for v in self.data.site_xpos[site])
+        rot = self.data.site_xmat[site].reshape(3, 3)
+        return x, y, z, math.atan2(float(rot[1, 0]), float(rot[0, 0]))
+
     def laser_points(self) -> np.ndarray:
         """Returns the world positions (m) of the laser hits, (LASER_BEAMS, 3); NaN for no hit."""
         ranges = self.laser_ranges()

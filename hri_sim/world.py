@@ -320,6 +320,10 @@ class World:
         """Returns the base laser's beam angles (rad) in the laser frame (-2.1 .. 2.1)."""
         return self.robot.laser_angles()
 
+    def laser_pose(self) -> tuple[float, float, float, float]:
+        """Returns the laser's world pose (x m, y m, z m, yaw rad); beam angles are from yaw."""
+        return self.robot.laser_pose()
+
     def laser_points(self) -> np.ndarray:
         """Returns the laser hits in world coordinates (m), (beams, 3), NaN where none."""
         return self.robot.laser_points()
@@ -575,13 +579,12 @@ class World:
     def geoms(self) -> tuple[GeomInfo, ...]:
         """Returns a static description of every geom (for the recorder)."""
         m = self.model
-        types = {int(t): t.name.removeprefix("mjGEOM_").lower() for t in mujoco.mjtGeom}
         out = []
         for g in range(m.ngeom):
             b = int(m.geom_bodyid[g])
             out.append(GeomInfo(
                 name=m.geom(g).name, body=m.body(b).name or "world",
-                type=types.get(int(m.geom_type[g]), str(int(m.geom_type[g]))),
+                type=mujoco.mjtGeom(int(m.geom_type[g])).name.removeprefix("mjGEOM_").lower(),
                 size=tuple(float(v) for v in m.geom_size[g]),
                 pos=tuple(float(v) for v in m.geom_pos[g]),
                 quat=tuple(float(v) for v in m.geom_quat[g]),

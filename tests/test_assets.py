@@ -1,0 +1,150 @@
+"""Menagerie-style checks of the MJCF assets: every scene compiles and steps without warnings."""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from pathlib import Path  # noqa: E402
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from hri_sim import robot  # noqa: E402
+from hri_sim.layout import CellLayout  # noqa: E402
+from hri_sim.world import World  # noqa: E402
+
+ASSETS = Path(__file__).resolve().parents[1] / "assets"
+SCENES = sorted(ASSETS.glob("**/scene*.xml"))
+_MAX_SIM_TIME = 1.0  # s, as menagerie's model_test
+
+# Joint limits from hsrb_description (hsrb4s URDF), issue 5's table.
+JOINT_LIMITS = {
+    "arm_lift_joint": (0.0, 0.69),
+    "torso_lift_joint": (0.0, 0.345),
+    "arm_flex_joint": (-2.62, 0.0),
+    "arm_roll_joint": (-2.09, 3.84),
+    "wrist_flex_joint": (-1.92, 1.22),
+    "wrist_roll_joint": (-1.92, 3.67),
+    "head_pan_joint": (-3.84, 1.75),
+    "head_tilt_joint": (-1.57, 0.52),
+    "hand_motor_joint": (-0.798, 1.24),
+}
+ACTUATOR_RANGES = {
+    "base_vx": (-0.22, 0.22), "base_vy": (-0.22, 0.22),
+    "arm_lift": (0.0, 0.69), "arm_flex": (-2.62, 0.0), "arm_roll": (-2.09, 3.84),
+    "wrist_flex": (-1.92, 1.22), "wrist_roll": (-1.92, 3.67),
+    "head_pan": (-3.84, 1.75), "head_tilt": (-1.57, 0.52), "grip": (-0.798, 1.24),
+}
+
+
+def _warnings(data: mujoco.MjData) -> list[str]:
+    return [f"{mujoco.mjtWarning(i).name}: {int(n)}"
+            for i, n in enumerate(data.warning.number) if n]
+
+
+def _step_with_noise(model: mujoco.MjModel, data: mujoco.MjData, seed: int = 0) -> None:
+    """Steps _MAX_SIM_TIME under random controls within each actuator's range."""
+    rng = np.random.default_rng(seed)
+    lo, hi = model.actuator_ctrlrange.T
+    limited = model.actuator_ctrllimited.astype(bool)
+    while data.time < _MAX_SIM_TIME:
+        u = rng.uniform(lo, hi)
+        data.ctrl[limited] = u[limited]
+        mujoco.mj_step(model, data, nstep=10)
+
+
+def test_scenes_exist() -> None:
+    names = {p.relative_to(ASSETS).as_posix() for p in SCENES}
+    assert {"hsr/scene.xml", "cell/scene.xml"} <= names
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.relative_to(ASSETS).as_posix())
+def test_scene_compiles_and_steps_without_warnings(path: Path) -> None:
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    if model.nkey:
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+    _step_with_noise(model, data)
+    assert not _warnings(data), f"MuJoCo warning(s) in {path.name}: {_warnings(data)}"
+    assert np.all(np.isfinite(data.qpos))
+
+
+@pytest.mark.parametrize("positions", [2, 3, 5])
+def test_composed_cell_steps_without_warnings(positions: int) -> None:
+    world = World(CellLayout(positions=positions))
+    _step_with_noise(world.model, world.data, seed=positions)
+    assert not _warnings(world.data), _warnings(world.data)
+    assert not world.has_nan()
+    # The exported MJCF is self-contained and loads on its own, home key included.
+    model = mujoco.MjModel.from_xml_string(world.to_xml())
+    assert model.nq == world.model.nq and model.nkey == 1
+
+
+def test_cell_scene_matches_the_composed_paper_cell() -> None:
+    """assets/cell/scene.xml is `hri-sim model --xml` of the paper's cell (regenerate if not)."""
+    scene = mujoco.MjModel.from_xml_path(str(ASSETS / "cell" / "scene.xml"))
+    world = World(CellLayout.paper())
+    m = world.model
+    assert (scene.nq, scene.nbody, scene.ngeom, scene.nsensor) == (m.nq, m.nbody, m.ngeom,
+                                                                   m.nsensor)
+    assert [scene.joint(i).name for i in range(scene.njnt)] == [m.joint(i).name
+                                                               for i in range(m.njnt)]
+    np.testing.assert_allclose(scene.geom_size, m.geom_size)
+
+
+@pytest.fixture(scope="module")
+def hsr() -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_path(str(robot.ROBOT_XML))
+
+
+@pytest.mark.parametrize("joint", sorted(JOINT_LIMITS))
+def test_joint_limits_match_the_urdf(hsr: mujoco.MjModel, joint: str) -> None:
+    j = hsr.joint(joint)
+    assert j.limited[0] == 1
+    np.testing.assert_allclose(j.range, JOINT_LIMITS[joint], atol=1e-9)
+
+
+@pytest.mark.parametrize("actuator", sorted(ACTUATOR_RANGES))
+def test_actuator_ranges_match_the_table(hsr: mujoco.MjModel, actuator: str) -> None:
+    a = hsr.actuator(actuator)
+    assert a.ctrllimited[0] == 1
+    np.testing.assert_allclose(a.ctrlrange, ACTUATOR_RANGES[actuator], atol=1e-9)
+
+
+def test_base_is_planar_omnidirectional_and_velocity_driven(hsr: mujoco.MjModel) -> None:
+    types = [hsr.joint(j).type[0] for j in robot.BASE_JOINTS]
+    assert types == [mujoco.mjtJoint.mjJNT_SLIDE, mujoco.mjtJoint.mjJNT_SLIDE,
+                     mujoco.mjtJoint.mjJNT_HINGE]
+    for a in robot.BASE_ACTUATORS:
+        act = hsr.actuator(a)
+        assert act.biastype[0] == mujoco.mjtBias.mjBIAS_AFFINE and act.gainprm[0] > 0
+        assert act.biasprm[1] == 0 and act.biasprm[2] == -act.gainprm[0]  # velocity servo
+    base = hsr.geom("base_collision")
+    assert base.size[0] * 2 == pytest.approx(0.43)
+
+
+def test_robot_numbers(hsr: mujoco.MjModel) -> None:
+    assert hsr.body_subtreemass[hsr.body("base_footprint").id] == pytest.approx(37.0, abs=0.5)
+    data = mujoco.MjData(hsr)
+    mujoco.mj_forward(hsr, data)
+    np.testing.assert_allclose(data.site("base_range_sensor").xpos, (0.1675, 0, 0.1844))
+    np.testing.assert_allclose(hsr.body("arm_roll_link").pos, (0.005, 0, 0.345))  # upper arm
+    assert hsr.cam("head_rgbd").fovy[0] == pytest.approx(60.0)
+    sensors = {hsr.sensor(i).name: mujoco.mjtSensor(hsr.sensor_type[i]).name
+               for i in range(hsr.nsensor)}
+    assert sensors["wrist_ft_sensor_force"] == "mjSENS_FORCE"
+    assert sensors["wrist_ft_sensor_torque"] == "mjSENS_TORQUE"
+    assert hsr.key("home").qpos.size == hsr.nq
+
+
+def test_torso_follows_arm_lift_at_half(hsr: mujoco.MjModel) -> None:
+    data = mujoco.MjData(hsr)
+    mujoco.mj_resetDataKeyframe(hsr, data, hsr.key("home").id)
+    data.ctrl[hsr.actuator("arm_lift").id] = 0.6
+    mujoco.mj_step(hsr, data, nstep=1500)
+    lift = data.joint("arm_lift_joint").qpos[0]
+    assert lift == pytest.approx(0.6, abs=0.01)
+    assert data.joint("torso_lift_joint").qpos[0] == pytest.approx(lift / 2, abs=0.003)

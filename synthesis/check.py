@@ -191,6 +191,22 @@ def compile_clauses(exprs: Sequence[Expr]) -> ClauseCheck:
     return scope["_f"]
 
 
+def compile_mask(exprs: Sequence[Expr]) -> Callable[[Mapping[str, Value], Any], int]:
+    """Compiles formulas to one function returning the bit mask of those that hold."""
+    em = _Emitter()
+    body: list[str] = []
+    for i, e in enumerate(exprs):
+        em.lines = []
+        src = em.expr(e)
+        body.extend(em.lines)
+        body.append(f"    if {src}: m |= {1 << i}")
+    source = "def _f(c, n):\n    m = 0\n" + "\n".join(body) + ("\n" if body else "")
+    source += "    return m\n"
+    scope: dict[str, Any] = {}
+    exec(compile(source, "<spec>", "exec"), scope)  # noqa: S102 - generated from our own AST
+    return scope["_f"]
+
+
 # --------------------------------------------------------------------------- spec tables
 
 
@@ -225,22 +241,22 @@ class _Compiled:
 
     clauses: dict[str, tuple[Clause, ...]]
     checks: dict[str, ClauseCheck]
-    progs: dict[str, tuple[ClauseCheck, ...]]
+    mask: Callable[[Mapping[str, Value], Any], int]
 
     @staticmethod
     def of(spec: Spec) -> _Compiled:
         clauses = _with_ranges(spec)
         checks = {k: compile_clauses([c.expr for c in v]) for k, v in clauses.items()
                   if k.endswith(("init", "safety"))}
-        progs = {k: tuple(compile_clauses([c.expr]) for c in clauses[k])
-                 for k in ("env_prog", "sys_prog")}
-        return _Compiled(clauses, checks, progs)
+        mask = compile_mask([c.expr for k in ("env_prog", "sys_prog") for c in clauses[k]])
+        return _Compiled(clauses, checks, mask)
 
 
 class Enumerator:
     """Enumerates the valuations of some variables that satisfy a set of clauses.
 
-    Backtracking search: each clause is checked as soon as all the variables it mentions (among
+    Backtracking search: the variables are ordered greedily so that clauses become decidable
+    early, and each clause is checked as soon as all the variables it mentions (among
     `variables`, primed or not as selected) have a value, so large products are pruned early.
     The clauses are compiled once; :meth:`run` may be called for many fixed contexts.
 
@@ -252,18 +268,26 @@ class Enumerator:
 
     def __init__(self, variables: Sequence[Variable], clauses: Sequence[Clause], *,
                  primed: bool) -> None:
-        index = {v.name: i for i, v in enumerate(variables)}
+        names = {v.name for v in variables}
+        uses = [{n for n, p in variables_of(c.expr) if p == primed and n in names}
+                for c in clauses]
+        order = _greedy_order([v.name for v in variables], uses)
+        index = {n: i for i, n in enumerate(order)}
         levels: list[list[Expr]] = [[] for _ in range(len(variables) + 1)]
-        for c in clauses:
-            mentioned = [index[n] for n, p in variables_of(c.expr) if p == primed and n in index]
-            levels[(max(mentioned) + 1) if mentioned else 0].append(c.expr)
+        for c, used in zip(clauses, uses, strict=True):
+            levels[max((index[n] + 1 for n in used), default=0)].append(c.expr)
         self._checks = [compile_clauses(lv) if lv else None for lv in levels]
-        self._vars = [(v.name, tuple(v.values())) for v in variables]
+        by_name = {v.name: v for v in variables}
+        self._vars = [(n, tuple(by_name[n].values())) for n in order]
+        self._names = [v.name for v in variables]
         self._primed = primed
+        self.context = frozenset(n for c in clauses for n, p in variables_of(c.expr)
+                                 if not (p == primed and n in names))
+        """The (name, primed) references the clauses read from the context, as names."""
 
     def run(self, cur: Mapping[str, Value],
             fixed: Mapping[str, Value] | None = None) -> Iterator[State]:
-        """Yields every satisfying valuation (dict name -> value), in lexicographic order.
+        """Yields every satisfying valuation (dict name -> value, in declaration order).
 
         Args:
             cur: Values of the references that are not being assigned (the current state when
@@ -275,25 +299,47 @@ class Enumerator:
         if self._primed:
             c_view, n_view = cur, assign
         else:
-            merged: dict[str, Value] = dict(cur)
-            c_view = n_view = merged
-            assign = merged
-        names = [n for n, _ in self._vars]
-        yield from self._rec(0, assign, c_view, n_view, names)
+            assign = {**cur, **assign}
+            c_view = n_view = assign
+        checks, variables, names = self._checks, self._vars, self._names
+        if checks[0] is not None and checks[0](c_view, n_view) >= 0:
+            return
+        depth = len(variables)
+        pos = [0] * depth
+        k = 0
+        while k >= 0:
+            if k == depth:
+                yield {n: assign[n] for n in names}
+                k -= 1
+                continue
+            name, values = variables[k]
+            if pos[k] == len(values):
+                pos[k] = 0
+                k -= 1
+                continue
+            assign[name] = values[pos[k]]
+            pos[k] += 1
+            chk = checks[k + 1]
+            if chk is None or chk(c_view, n_view) < 0:
+                k += 1
 
-    def _rec(self, k: int, assign: dict[str, Value], c_view: Mapping[str, Value],
-             n_view: Mapping[str, Value], names: list[str]) -> Iterator[State]:
-        chk = self._checks[k]
-        if chk is not None and chk(c_view, n_view) >= 0:
-            return
-        if k == len(self._vars):
-            yield {n: assign[n] for n in names}
-            return
-        name, values = self._vars[k]
-        for val in values:
-            assign[name] = val
-            yield from self._rec(k + 1, assign, c_view, n_view, names)
-        del assign[name]
+
+def _greedy_order(names: list[str], uses: list[set[str]]) -> list[str]:
+    """Orders variables so that as many clauses as possible are complete as early as possible."""
+    left = list(names)
+    done: set[str] = set()
+    order: list[str] = []
+    while left:
+        def score(n: str) -> tuple[int, int, int]:
+            complete = sum(1 for u in uses if n in u and u <= done | {n})
+            closer = sum(1 for u in uses if n in u)
+            return (complete, closer, -names.index(n))
+
+        best = max(left, key=score)
+        left.remove(best)
+        done.add(best)
+        order.append(best)
+    return order
 
 
 def legal_assignments(
@@ -499,8 +545,7 @@ def _reachable_edges(
         (reachable node ids, per node the legal edges as (target, liveness mask), a failure or
         None). Bits 0..a-1 of a mask are the ENV_LIVENESS lines, bits a.. the SYS_LIVENESS lines.
     """
-    env_t, sys_t = comp.checks["env_safety"], comp.checks["sys_safety"]
-    progs = (*comp.progs["env_prog"], *comp.progs["sys_prog"])
+    env_t, sys_t, live = comp.checks["env_safety"], comp.checks["sys_safety"], comp.mask
     edges: list[list[tuple[int, int]]] = [[] for _ in m.states]
     env_init = comp.checks["env_init"]
     order = [i for i in dict.fromkeys(m.initial) if env_init(m.states[i], None) < 0]
@@ -519,11 +564,7 @@ def _reachable_edges(
                 c = comp.clauses["sys_safety"][k]
                 return order, edges, VerifyResult(
                     False, f"edge {i} -> {t} breaks {_describe('sys_safety', c)}", i, c)
-            mask = 0
-            for b, f in enumerate(progs):
-                if f(s, nxt) < 0:
-                    mask |= 1 << b
-            edges[i].append((t, mask))
+            edges[i].append((t, live(s, nxt)))
             if t not in seen:
                 seen.add(t)
                 order.append(t)
@@ -535,9 +576,15 @@ def _check_complete(
 ) -> VerifyResult | None:
     names = spec.input_names
     enum = Enumerator(spec.env_vars, comp.clauses["env_safety"], primed=True)
+    context = sorted(enum.context)
+    cache: dict[tuple[Value, ...], list[State]] = {}
+    keys = [_key(spec, s, names) for s in m.states]
     for i in nodes:
-        have = {_key(spec, m.states[t], names) for t in m.succ[i]}
-        for val in enum.run(m.states[i]):
+        have = {keys[t] for t in m.succ[i]}
+        ctx = tuple(m.states[i][n] for n in context)
+        if ctx not in cache:
+            cache[ctx] = list(enum.run(m.states[i]))
+        for val in cache[ctx]:
             if _key(spec, val, names) not in have:
                 shown = ", ".join(f"{n}'={val[n]}" for n in names)
                 return VerifyResult(False, f"node {i} has no successor for the legal input {shown}",
@@ -743,7 +790,6 @@ def verify_counter(spec: Spec, data: Mapping[str, Any], *, robotics: bool = Fals
     answers = Enumerator(spec.sys_vars, comp.clauses["sys_safety"], primed=True)
     names = [v.name for v in spec.variables]
     edges: list[list[tuple[int, int]]] = [[] for _ in states]
-    progs = (*comp.progs["env_prog"], *comp.progs["sys_prog"])
     order, seen, head = list(dict.fromkeys(init)), set(init), 0
     while head < len(order):
         i = order[head]
@@ -766,8 +812,7 @@ def verify_counter(spec: Spec, data: Mapping[str, Any], *, robotics: bool = Fals
         for t in succ[i]:
             if states[t] != {**states[t], **mv} or sys_t(s, states[t]) >= 0:
                 continue
-            mask = sum(1 << b for b, f in enumerate(progs) if f(s, states[t]) < 0)
-            edges[i].append((t, mask))
+            edges[i].append((t, comp.mask(s, states[t])))
             if t not in seen:
                 seen.add(t)
                 order.append(t)

@@ -22,7 +22,8 @@ state (``let``), so :class:`Strategy.move` and the explicit machine from :func:`
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import itertools
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -495,43 +496,81 @@ def _initial_states(t: Transducer) -> list[dict[str, bool]]:
     return out
 
 
+def _minterms(bdd: Any, u: BDD, order: Sequence[str], care: set[str]
+              ) -> Iterator[tuple[bool, ...]]:
+    """Satisfying assignments of `u` over the bits `order`, as tuples in that order.
+
+    With CUDD the BDD is walked directly (complement edges handled), expanding the don't-care
+    bits of each cube; other backends use ``pick_iter``.
+    """
+    if type(bdd).__module__ != "dd.cudd":
+        for a in bdd.pick_iter(u, care_vars=care):
+            yield tuple([a[b] for b in order])
+        return
+    pos = {b: k for k, b in enumerate(order)}
+    true, false = bdd.true, bdd.false
+    stack: list[tuple[Any, dict[str, bool]]] = [(u, {})]
+    while stack:
+        f, cube = stack.pop()
+        if f == false:
+            continue
+        if f != true:
+            lo, hi = f.low, f.high
+            if f.negated:
+                lo, hi = ~lo, ~hi
+            stack.append((hi, {**cube, f.var: True}))
+            stack.append((lo, {**cube, f.var: False}))
+            continue
+        base: list[bool] = [False] * len(order)
+        free = [k for k in range(len(order))]
+        for name, value in cube.items():
+            k = pos[name]
+            base[k] = value
+            free.remove(k)
+        if not free:
+            yield tuple(base)
+            continue
+        for combo in itertools.product((False, True), repeat=len(free)):
+            for k, value in zip(free, combo, strict=True):
+                base[k] = value
+            yield tuple(base)
+
+
 def _enumerate(t: Transducer) -> ExplicitStrategy:
     g = t.game
     bdd = t.bdd
-    coder = t.state_coder
-    primed = set(g.input_bits_primed) | set(g.output_bits_primed)
-    unprime = {b + "'": b for b in g.state_bits}
+    order = tuple(g.state_bits)
+    primed_order = tuple(b + "'" for b in order)
+    care = set(primed_order)
     keys: dict[tuple[tuple[bool, ...], int], int] = {}
-    states: list[dict[str, bool]] = []
+    states: list[tuple[bool, ...]] = []
     ranks: list[int] = []
     succ: list[list[int]] = []
-    order = tuple(g.state_bits)
 
-    def node(bits: dict[str, bool], j: int) -> int:
-        key = (tuple(bits[b] for b in order), j)
+    def node(key: tuple[tuple[bool, ...], int]) -> int:
         idx = keys.get(key)
         if idx is None:
             idx = len(states)
             keys[key] = idx
-            states.append(bits)
-            ranks.append(j)
+            states.append(key[0])
+            ranks.append(key[1])
             succ.append([])
         return idx
 
-    initial = [node(s, 0) for s in _initial_states(t)]
+    initial = [node((tuple(s[b] for b in order), 0)) for s in _initial_states(t)]
     head = 0
     while head < len(states):
-        s, j = states[head], ranks[head]
-        c1, c23 = t.options(s, j)
-        out: list[int] = []
+        j = ranks[head]
+        c1, c23 = t.options(dict(zip(order, states[head], strict=True)), j)
+        out = succ[head]
         for u, jn in ((c1, t.next_goal(j)), (c23, j)):
             if u == bdd.false:
                 continue
-            for a in bdd.pick_iter(u, care_vars=primed):
-                out.append(node({unprime[k]: v for k, v in a.items()}, jn))
-        succ[head] = out
+            for key in _minterms(bdd, u, primed_order, care):
+                out.append(node((key, jn)))
         head += 1
-    values = [coder.decode(s) for s in states]
+    coder = t.state_coder
+    values = [coder.decode(dict(zip(order, s, strict=True))) for s in states]
     return ExplicitStrategy(
         spec=g.spec,
         states=tuple(values),

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import ctypes.util
 import math
 import os
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-# Headless by default: EGL renders offscreen on CPU (Mesa) without a display. Must be set before
-# mujoco is imported anywhere in the process; an explicit MUJOCO_GL from the user wins.
-os.environ.setdefault("MUJOCO_GL", "egl")
+# Headless by default: EGL renders offscreen on CPU (Mesa) without a display, when libEGL is
+# installed. Must be set before mujoco is imported anywhere in the process; an explicit
+# MUJOCO_GL from the user wins.
+if "MUJOCO_GL" not in os.environ and ctypes.util.find_library("EGL"):
+    os.environ["MUJOCO_GL"] = "egl"
 
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402

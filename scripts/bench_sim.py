@@ -13,6 +13,7 @@ of this process is reported beside it; the best of ``--repeats`` runs is kept.
 from __future__ import annotations
 
 import argparse
+import ctypes.util
 import json
 import os
 import sys
@@ -20,7 +21,8 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+if "MUJOCO_GL" not in os.environ and ctypes.util.find_library("EGL"):
+    os.environ["MUJOCO_GL"] = "egl"  # headless, as hri_sim.world does
 
 import mujoco  # noqa: E402
 

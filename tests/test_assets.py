@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import ctypes.util
 import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+# Headless rendering through EGL when available (as hri_sim.world does), before mujoco loads.
+if "MUJOCO_GL" not in os.environ and ctypes.util.find_library("EGL"):
+    os.environ["MUJOCO_GL"] = "egl"
 
 from pathlib import Path  # noqa: E402
 
@@ -148,3 +151,39 @@ def test_torso_follows_arm_lift_at_half(hsr: mujoco.MjModel) -> None:
     lift = data.joint("arm_lift_joint").qpos[0]
     assert lift == pytest.approx(0.6, abs=0.01)
     assert data.joint("torso_lift_joint").qpos[0] == pytest.approx(lift / 2, abs=0.003)
+
+
+def test_cli_model_check_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    import json
+
+    from hri_sim.cli import main
+
+    out_xml = tmp_path / "cell.xml"
+    assert main(["model", "--check", "--json", "--xml", str(out_xml)]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["warnings"] == 0 and info["nan"] is False
+    assert info["sim_seconds"] == pytest.approx(60.0)
+    assert info["steps_per_second"] > 0
+    assert "hsrb/arm_lift_joint" in info["joints"] and "hsrb/head_rgbd" in info["cameras"]
+    types = {s["type"] for s in info["sensors"]}
+    assert {"force", "torque", "rangefinder"} <= types
+    assert mujoco.MjModel.from_xml_path(str(out_xml)).nkey == 1
+
+
+def test_cli_model_check_fails_on_warnings(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hri_sim.cli import main
+
+    monkeypatch.setattr(World, "warnings", lambda self: 3)
+    assert main(["model", "--check"]) == 1
+
+
+def test_cli_model_scenario_errors_name_the_file(
+        capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    from hri_sim.cli import main
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[cell]\npositions = 0\n", encoding="utf-8")
+    assert main(["model", "--scenario", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "positions" in err
+    assert main(["model", "--scenario", str(tmp_path / "missing.toml")]) == 2

@@ -12,6 +12,7 @@ workers (only the timing fields differ).
 
 from __future__ import annotations
 
+import gc
 import math
 import multiprocessing
 import os
@@ -489,8 +490,7 @@ def _chunks(tasks: Sequence[EpisodeTask], size: int) -> list[list[EpisodeTask]]:
 
 def _mp_context() -> Any:
     """fork where available (workers inherit the parent's built context), else spawn."""
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    return multiprocessing.get_context("fork" if _forks() else "spawn")
 
 
 def _progress(total: int, enabled: bool) -> Any:
@@ -569,20 +569,37 @@ def run_campaign(scenario: str | Path, episodes: int, *, seed: int = 0, workers:
     bar = _progress(len(tasks), progress)
     results: list[EpisodeResult | None] = [None] * len(tasks)
     start = time.perf_counter()
+    chunks = _chunks(tasks, size)
     try:
-        for batch in _execute(_chunks(tasks, size), n_workers):
-            for r in batch:
-                results[r.index] = r
-                if on_result is not None:
-                    on_result(r)
-            bar.update(len(batch))
+        if abstract and n_workers > 1 and len(chunks) > n_workers and _forks():
+            # Warm this process's caches with the first chunk: forked workers inherit them.
+            first = chunks.pop(0)
+            batch0 = run_chunk(first)
+            _collect(batch0, results, on_result, bar)
+            gc.freeze()  # keep the inherited objects out of the children's collections
+        for batch in _execute(chunks, n_workers):
+            _collect(batch, results, on_result, bar)
     finally:
         bar.close()
+        gc.unfreeze()
     wall = time.perf_counter() - start
     done = [r for r in results if r is not None]
     summary = summarize(done, scenario=path, seed=seed, workers=n_workers, wall_seconds=wall,
                         abstract=abstract, controller=controller)
     return summary, done
+
+
+def _collect(batch: list[EpisodeResult], results: list[EpisodeResult | None],
+             on_result: Callable[[EpisodeResult], None] | None, bar: Any) -> None:
+    for r in batch:
+        results[r.index] = r
+        if on_result is not None:
+            on_result(r)
+    bar.update(len(batch))
+
+
+def _forks() -> bool:
+    return "fork" in multiprocessing.get_all_start_methods()
 
 
 def _execute(chunks: list[list[EpisodeTask]], workers: int) -> Iterable[list[EpisodeResult]]:

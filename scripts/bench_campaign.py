@@ -1,0 +1,99 @@
+"""Benchmark campaigns: abstract episodes per second, and the physics speed-up from 1 to 2 workers.
+
+Usage::
+
+    python scripts/bench_campaign.py [--scenario scenarios/randomized.toml] [--episodes 4000]
+        [--steps 200] [--physics-episodes 4] [--physics-duration 600] [--json FILE]
+
+Abstract: a fresh process per measurement (``hri-sim``-like cold start: build the game,
+synthesize, then play), for the synthesized and the naive controller, with 1 and 2 workers;
+the rate counts the whole campaign wall time. Physics: the same campaign with 1 and 2
+workers (skipped while ``hri_sim.episode.run_episode`` does not exist).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+_CHILD = """
+import json, sys, time
+from hri_sim.campaign import run_campaign
+args = json.loads(sys.argv[1])
+t0 = time.perf_counter()
+s, _ = run_campaign(args["scenario"], args["episodes"], seed=args["seed"], workers=args["workers"],
+                    abstract=args["abstract"], controller=args["controller"],
+                    duration=args["duration"])
+d = s.to_dict()
+d["process_seconds"] = time.perf_counter() - t0
+print(json.dumps({k: d[k] for k in ("episodes", "wall_seconds", "episodes_per_second",
+                                    "guarantee_violations", "assumption_violations",
+                                    "spec_steps", "process_seconds")}))
+"""
+
+
+def _measure(**kw: object) -> dict:
+    """Runs one campaign in a fresh interpreter and returns its timing record."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    out = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(kw)], check=True,
+                         capture_output=True, text=True, cwd=ROOT, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _physics_available() -> bool:
+    sys.path.insert(0, str(ROOT))
+    from hri_sim.testing import physics_available
+
+    return physics_available()
+
+
+def main() -> int:
+    """Runs the benchmarks and prints a table (and JSON with --json)."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--scenario", default="scenarios/randomized.toml")
+    p.add_argument("--episodes", type=int, default=4000)
+    p.add_argument("--steps", type=int, default=200, help="abstract spec steps per episode")
+    p.add_argument("--physics-episodes", type=int, default=4)
+    p.add_argument("--physics-duration", type=float, default=600.0)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", type=Path, default=None)
+    a = p.parse_args()
+    t_d = 10.0
+    rows: list[dict] = []
+    for controller in ("synthesized", "naive"):
+        for workers in (1, 2):
+            r = _measure(scenario=a.scenario, episodes=a.episodes, seed=a.seed, workers=workers,
+                         abstract=True, controller=controller, duration=a.steps * t_d)
+            rows.append({"mode": "abstract", "controller": controller, "workers": workers, **r})
+    if _physics_available():
+        for workers in (1, 2):
+            r = _measure(scenario=a.scenario, episodes=a.physics_episodes, seed=a.seed,
+                         workers=workers, abstract=False, controller="synthesized",
+                         duration=a.physics_duration)
+            rows.append({"mode": "physics", "controller": "synthesized", "workers": workers, **r})
+    print(f"{'mode':9} {'controller':12} {'workers':>7} {'episodes':>8} {'wall s':>8} "
+          f"{'episodes/s':>11} {'guar.viol':>9}")
+    for r in rows:
+        print(f"{r['mode']:9} {r['controller']:12} {r['workers']:>7} {r['episodes']:>8} "
+              f"{r['wall_seconds']:>8.2f} {r['episodes_per_second']:>11.1f} "
+              f"{r['guarantee_violations']:>9}")
+    phys = [r for r in rows if r["mode"] == "physics"]
+    result: dict = {"rows": rows, "abstract_steps": a.steps}
+    if len(phys) == 2:
+        result["physics_speedup_1_to_2"] = phys[0]["wall_seconds"] / phys[1]["wall_seconds"]
+        print(f"physics speed-up 1 -> 2 workers: {result['physics_speedup_1_to_2']:.2f}x")
+    else:
+        print("physics: skipped (hri_sim.episode.run_episode not available)")
+    if a.json is not None:
+        a.json.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -220,29 +220,53 @@ class Encoding:
         """
         r = self._compile(expr)
         if isinstance(r, Term):
-            raise SpecError(f"integer term used as a formula: {_show(expr)}")
+            raise SpecError(f"integer {_show(expr)} used as a formula")
         return r
 
     def term(self, expr: Expr) -> Term:
         """Compiles an integer term."""
         r = self._compile(expr)
         if not isinstance(r, Term):
-            raise SpecError(f"formula used as an integer term: {_show(expr)}")
+            raise SpecError(f"Boolean {_show(expr)} used as an integer")
         return r
 
     def _bit(self, name: str, primed: bool) -> BDD:
         return self.bdd.var(prime_name(name) if primed else name)
 
-    def _compile(self, e: Expr) -> BDD | Term:
-        key = id(e)
-        hit = self._memo.get(key)
-        if hit is not None and hit[0] is e:
-            return hit[1]
-        r = self._compile_node(e)
-        self._memo[key] = (e, r)
+    def _compile(self, root: Expr) -> BDD | Term:
+        """Post-order compilation with an explicit stack (deep formulas, shared subtrees)."""
+        memo = self._memo
+        stack: list[tuple[Expr, bool]] = [(root, False)]
+        while stack:
+            e, expanded = stack.pop()
+            hit = memo.get(id(e))
+            if hit is not None and hit[0] is e:
+                continue
+            kids = _children(e)
+            if expanded or not kids:
+                memo[id(e)] = (e, self._compile_node(e))
+                continue
+            stack.append((e, True))
+            stack.extend((k, False) for k in kids)
+        return memo[id(root)][1]
+
+    def _done(self, e: Expr) -> BDD | Term:
+        return self._memo[id(e)][1]
+
+    def _formula_of(self, e: Expr) -> BDD:
+        r = self._done(e)
+        if isinstance(r, Term):
+            raise SpecError(f"integer {_show(e)} used as a formula")
+        return r
+
+    def _term_of(self, e: Expr) -> Term:
+        r = self._done(e)
+        if not isinstance(r, Term):
+            raise SpecError(f"Boolean {_show(e)} used as an integer")
         return r
 
     def _compile_node(self, e: Expr) -> BDD | Term:
+        """One node, its children already compiled."""
         if isinstance(e, BoolConst):
             return self.bdd.true if e.value else self.bdd.false
         if isinstance(e, IntConst):
@@ -250,13 +274,13 @@ class Encoding:
         if isinstance(e, Var):
             return self._var(e)
         if isinstance(e, Not):
-            return ~self.expr_to_bdd(e.arg)
+            return ~self._formula_of(e.arg)
         if isinstance(e, BinOp):
-            return self._binop(e)
+            return self._binop(e.op, self._formula_of(e.left), self._formula_of(e.right))
         if isinstance(e, Add):
-            return self._add(self.term(e.left), self.term(e.right))
+            return self._add(self._term_of(e.left), self._term_of(e.right))
         if isinstance(e, Compare):
-            return self._compare(e.op, self.term(e.left), self.term(e.right))
+            return self._compare(e.op, self._term_of(e.left), self._term_of(e.right))
         raise SpecError(f"unknown expression node {type(e).__name__}")
 
     def _var(self, e: Var) -> BDD | Term:
@@ -269,20 +293,18 @@ class Encoding:
             return bits[0]
         return Term(bits, var.lo)
 
-    def _binop(self, e: BinOp) -> BDD:
-        a = self.expr_to_bdd(e.left)
-        b = self.expr_to_bdd(e.right)
-        if e.op == "&":
+    def _binop(self, op: str, a: BDD, b: BDD) -> BDD:
+        if op == "&":
             return a & b
-        if e.op == "|":
+        if op == "|":
             return a | b
-        if e.op == "->":
+        if op == "->":
             return ~a | b
-        if e.op == "<->":
+        if op == "<->":
             return a.equiv(b)
-        if e.op == "^":
+        if op == "^":
             return ~a.equiv(b)
-        raise SpecError(f"unknown operator {e.op!r}")
+        raise SpecError(f"unknown operator {op!r}")
 
     # ------------------------------------------------------------------ arithmetic
 
@@ -354,6 +376,14 @@ class Encoding:
         return lt
 
 
+def _children(e: Expr) -> tuple[Expr, ...]:
+    if isinstance(e, Not):
+        return (e.arg,)
+    if isinstance(e, BinOp | Compare | Add):
+        return (e.left, e.right)
+    return ()
+
+
 def _const_bits(value: int, width: int) -> tuple[bool, ...]:
     """Little-endian bits of a non-negative constant, at least `width` long."""
     n = max(width, value.bit_length())
@@ -373,5 +403,12 @@ def _check_value(var: Variable, value: int | bool) -> int:
 
 
 def _show(e: Expr) -> str:
-    text = repr(e)
-    return text if len(text) <= 80 else text[:77] + "..."
+    """Short description of a node for error messages."""
+    if isinstance(e, Var):
+        return f"variable {e.name}{chr(39) if e.primed else ''}"
+    if isinstance(e, BoolConst):
+        return "TRUE" if e.value else "FALSE"
+    if isinstance(e, IntConst):
+        return f"constant {e.value}"
+    return {Not: "negation", BinOp: "Boolean formula", Compare: "comparison",
+            Add: "sum"}.get(type(e), "expression")

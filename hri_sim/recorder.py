@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import time
 import weakref
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -300,82 +300,74 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
 class _PoseBuffer:
     """Buffers world-frame body poses and sends them as columns (one call per moving body)."""
 
-    def __init__(self, paths: Sequence[str]) -> None:
+    def __init__(self, paths: Sequence[str], index: np.ndarray) -> None:
         self.paths = list(paths)
+        self.index = index  # rows of World.body_poses() that belong to self.paths
         self.times: list[float] = []
         self.steps: list[int] = []
         self.pos: list[np.ndarray] = []
         self.quat: list[np.ndarray] = []
 
     def add(self, t: float, step: int, pos: np.ndarray, quat_wxyz: np.ndarray) -> None:
+        """Adds one sample of every body (the arrays are kept, not copied)."""
         self.times.append(t)
         self.steps.append(step)
-        self.pos.append(np.array(pos, dtype=np.float32))
-        self.quat.append(_xyzw(quat_wxyz))
-
-    def __len__(self) -> int:
-        return len(self.times)
+        self.pos.append(pos)
+        self.quat.append(quat_wxyz)
 
     def send(self, rec: rr.RecordingStream) -> None:
+        """Sends and clears the buffered samples."""
         if not self.times:
             return
         indexes = [rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
                    rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))]
-        pos, quat = np.stack(self.pos), np.stack(self.quat)
+        pos = np.stack(self.pos)[:, self.index].astype(np.float32)
+        quat = _xyzw(np.stack(self.quat)[:, self.index])
         for j, path in enumerate(self.paths):
             rec.send_columns(path, indexes=indexes, columns=rr.Transform3D.columns(
                 translation=pos[:, j], quaternion=quat[:, j]))
         self.times, self.steps, self.pos, self.quat = [], [], [], []
 
 
-class _ScalarBuffer:
-    """Buffers a fixed-width scalar series and sends it with ``send_columns``."""
+def _scalar_columns(values: list[Any]) -> Any:
+    return rr.Scalars.columns(scalars=np.asarray(values, dtype=np.float64))
 
-    def __init__(self, path: str) -> None:
+
+def _points_columns(values: list[Any]) -> Any:
+    points = [np.asarray(v, dtype=np.float32).reshape(-1, 3) for v in values]
+    return rr.Points3D.columns(positions=np.concatenate(points)).partition(
+        [len(p) for p in points])
+
+
+def _text_columns(values: list[Any]) -> Any:
+    return rr.TextLog.columns(text=[v[0] for v in values], level=[v[1] for v in values])
+
+
+class _Rows:
+    """Rows of one entity (scalars, points or text), buffered and sent with ``send_columns``."""
+
+    def __init__(self, path: str, columns: Callable[[list[Any]], Any]) -> None:
         self.path = path
+        self.columns = columns
         self.times: list[float] = []
         self.steps: list[int] = []
-        self.values: list[np.ndarray] = []
+        self.values: list[Any] = []
 
-    def add(self, t: float, step: int, values: Sequence[float]) -> None:
+    def add(self, t: float, step: int, value: Any) -> None:
+        """Adds one row at simulated time t (s) and spec step ``step``."""
         self.times.append(t)
         self.steps.append(step)
-        self.values.append(np.asarray(values, dtype=np.float64))
+        self.values.append(value)
 
     def send(self, rec: rr.RecordingStream) -> None:
+        """Sends and clears the buffered rows."""
         if not self.times:
             return
-        values = np.stack(self.values)
         rec.send_columns(self.path, indexes=[
             rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
             rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))],
-            columns=rr.Scalars.columns(scalars=values))
+            columns=self.columns(self.values))
         self.times, self.steps, self.values = [], [], []
-
-
-class _PointsBuffer:
-    """Buffers variable-length point clouds (the laser scan) for ``send_columns``."""
-
-    def __init__(self, path: str) -> None:
-        self.path = path
-        self.times: list[float] = []
-        self.steps: list[int] = []
-        self.points: list[np.ndarray] = []
-
-    def add(self, t: float, step: int, points: np.ndarray) -> None:
-        self.times.append(t)
-        self.steps.append(step)
-        self.points.append(np.asarray(points, dtype=np.float32).reshape(-1, 3))
-
-    def send(self, rec: rr.RecordingStream) -> None:
-        if not self.times:
-            return
-        lengths = [len(p) for p in self.points]
-        rec.send_columns(self.path, indexes=[
-            rr.TimeColumn(SIM_TIME, duration=np.array(self.times)),
-            rr.TimeColumn(SPEC_STEP, sequence=np.array(self.steps))],
-            columns=rr.Points3D.columns(positions=np.concatenate(self.points)).partition(lengths))
-        self.times, self.steps, self.points = [], [], []
 
 
 class Recorder:
@@ -383,9 +375,10 @@ class Recorder:
 
     The only module of the project that logs to Rerun. It uses its own ``RecordingStream``
     (never the global one) with a file sink, so several recorders can coexist. Bulk data
-    (body poses, laser, wrist force) are buffered and sent as columns; the buffers are sent
-    and the stream flushed at least every ``flush_seconds`` of wall time, so an episode that
-    crashes leaves a readable file holding everything up to the last flush.
+    (body poses, laser, wrist force, worker presence) are buffered and sent as columns; the
+    buffers are sent and the stream flushed once ``flush_seconds`` of wall time have passed
+    (checked at every callback), so an episode that crashes leaves a readable file holding
+    everything up to the last flush.
 
     Observer callbacks (called by ``hri_sim.episode.run_episode``): ``on_start(world)``,
     ``on_physics(world, t)``, ``on_spec_step(record)``, ``on_event(kind, text, level)``,
@@ -405,7 +398,7 @@ class Recorder:
     """
 
     def __init__(self, path: str | Path, *, camera_hz: float = 0.0, pose_hz: float = 20.0,
-                 laser_hz: float = 5.0, levels: int = 30, bl_min: int = 0, bl_max: int = 26,
+                 laser_hz: float = 2.0, levels: int = 30, bl_min: int = 0, bl_max: int = 26,
                  flush_seconds: float = 1.0, camera_size: tuple[int, int] = (160, 120)) -> None:
         if pose_hz <= 0:
             raise ValueError(f"pose_hz must be > 0, got {pose_hz}")
@@ -430,11 +423,9 @@ class Recorder:
         self._next_pose = self._next_laser = self._next_camera = 0.0
         self._last_flush = time.perf_counter()
         self._poses: _PoseBuffer | None = None
-        self._pose_index: np.ndarray | None = None
-        self._force = _ScalarBuffer(WRIST_FORCE)
-        self._worker = _ScalarBuffer(WORKER_PRESENT)
-        self._laser = _PointsBuffer(LASER)
-        self._state_series: set[str] = set()
+        self._rows: dict[str, _Rows] = {}  # every temporal entity except the poses
+        self._laser = self._buffer(LASER, _points_columns)
+        self._events = self._buffer(EVENTS, _text_columns)
         self.rows = {"spec_steps": 0, "events": 0, "pose_frames": 0}
 
     # ---- observer callbacks -------------------------------------------------------------
@@ -462,8 +453,7 @@ class Recorder:
                     translation=pos[i], quaternion=rr.Quaternion(xyzw=_xyzw(quat[i]))),
                     static=True)
         keep = [i for i, n in enumerate(names) if n in paths and moving.get(n, True)]
-        self._pose_index = np.array(keep, dtype=int)
-        self._poses = _PoseBuffer([paths[names[i]] for i in keep])
+        self._poses = _PoseBuffer([paths[names[i]] for i in keep], np.array(keep, dtype=int))
         self._rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self._log_stations(world)
         self.on_physics(world, self._t)
@@ -485,38 +475,41 @@ class Recorder:
             self._flush()
 
     def on_spec_step(self, record: Any) -> None:
-        """Logs one spec step: backlog, every spec variable, and the decision as an event."""
+        """Logs one spec step: backlog, every spec variable, and the decision as an event.
+
+        Monitor findings are not taken from ``record.violations``: the loop reports each one
+        as an ``on_event("monitor", ...)`` with its level, and logging both would double them.
+        """
         fields = _as_dict(record)
         step = int(_first(fields, ("step", "spec_step", "k", "index"), self._step + 1))
         t = float(_first(fields, ("time", "sim_time", "t"), self._t))
         inputs = dict(_as_dict(_first(fields, ("inputs", "env"), {})))
-        outputs = dict(_as_dict(_first(fields, ("outputs", "action", "sys"), {})))
-        self._flush_buffers()  # keep columns ordered before the step's rows
-        self._set_time(t, step)
-        self._step = step
+        outputs = dict(_as_dict(_first(fields, ("outputs", "sys"), {})))
+        self._t, self._step = max(self._t, t), step
         bl_percent = _first(fields, ("backlog_percent", "bl_percent"), None)
         if bl_percent is None and "BL" in inputs:
             bl_percent = 100.0 * float(inputs["BL"]) / self._levels
         if bl_percent is not None:
-            self._rec.log(BACKLOG, rr.Scalars(float(bl_percent)))
-        self._rec.log(BACKLOG_LOWER, rr.Scalars(100.0 * self._bl_min / self._levels))
-        self._rec.log(BACKLOG_UPPER, rr.Scalars(100.0 * self._bl_max / self._levels))
+            self._scalar(BACKLOG, t, step, float(bl_percent))
+        self._scalar(BACKLOG_LOWER, t, step, 100.0 * self._bl_min / self._levels)
+        self._scalar(BACKLOG_UPPER, t, step, 100.0 * self._bl_max / self._levels)
         for name, value in {**inputs, **outputs}.items():
             if isinstance(value, bool | int | float | np.integer | np.floating):
-                self._log_state(str(name), float(value))
-        text = f"step {step}: inputs {_fmt(inputs)} -> {_fmt(outputs)}"
-        self._rec.log(EVENTS, rr.TextLog(text, level=rr.TextLogLevel.INFO))
+                self._scalar(f"{STATE}/{rr.escape_entity_path_part(str(name))}", t, step,
+                             float(value), label=str(name))
+        action = str(fields.get("action") or "")
+        mode = fields.get("mode")
+        text = (f"step {step}: inputs {_fmt(inputs)} -> {_fmt(outputs)}"
+                + (f" [{mode}]" if mode else "") + (f": {action}" if action else ""))
+        self._events.add(t, step, (text, rr.TextLogLevel.INFO))
         self.rows["spec_steps"] += 1
         self.rows["events"] += 1
-        for v in _first(fields, ("violations",), ()) or ():
-            self._log_violation(v)
         self._flush()
 
     def on_event(self, kind: str, text: str, level: str = "info") -> None:
         """Logs an event (skill start/end, dropoff, worker, monitor finding) at the current time."""
-        self._set_time(self._t, self._step)
         lvl = _LEVELS.get(str(level).lower(), rr.TextLogLevel.INFO)
-        self._rec.log(EVENTS, rr.TextLog(f"[{kind}] {text}", level=lvl))
+        self._events.add(self._t, self._step, (f"[{kind}] {text}", lvl))
         self.rows["events"] += 1
 
     def on_end(self, summary: Any) -> None:
@@ -554,12 +547,23 @@ class Recorder:
         self._rec.set_time(SIM_TIME, duration=t)
         self._rec.set_time(SPEC_STEP, sequence=step)
 
+    def _buffer(self, path: str, columns: Callable[[list[Any]], Any]) -> _Rows:
+        rows = self._rows.get(path)
+        if rows is None:
+            rows = self._rows[path] = _Rows(path, columns)
+        return rows
+
+    def _scalar(self, path: str, t: float, step: int, value: Any, label: str | None = None
+                ) -> None:
+        if label is not None and path not in self._rows:
+            self._rec.log(path, rr.SeriesLines(names=label, widths=2.0), static=True)
+        self._buffer(path, _scalar_columns).add(t, step, value)
+
     def _flush_buffers(self) -> None:
         if self._poses is not None:
             self._poses.send(self._rec)
-        self._force.send(self._rec)
-        self._worker.send(self._rec)
-        self._laser.send(self._rec)
+        for rows in self._rows.values():
+            rows.send(self._rec)
 
     def _flush(self, force: bool = False) -> None:
         if force or time.perf_counter() - self._last_flush >= self._flush_seconds:
@@ -568,20 +572,20 @@ class Recorder:
             self._last_flush = time.perf_counter()
 
     def _sample_poses(self, world: Any, t: float) -> None:
-        if self._poses is None or self._pose_index is None:
+        if self._poses is None:
             return
-        _, pos, quat = world.body_poses()
-        idx = self._pose_index
-        self._poses.add(t, self._step, np.asarray(pos)[idx], np.asarray(quat)[idx])
+        _, pos, quat = world.body_poses()  # fresh arrays: kept without copying
+        self._poses.add(t, self._step, pos, quat)
         self.rows["pose_frames"] += 1
         wrench = getattr(world, "wrist_wrench", None)
         if wrench is not None:
-            force = np.asarray(wrench()[0], dtype=float)
-            self._force.add(t, self._step, [*force, float(np.linalg.norm(force))])
+            fx, fy, fz = (float(f) for f in wrench()[0])
+            self._scalar(WRIST_FORCE, t, self._step, (fx, fy, fz, (fx * fx + fy * fy + fz * fz)
+                                                      ** 0.5))
         present = getattr(world, "worker_present", None)
         if present is not None:
-            self._worker.add(t, self._step, [float(bool(present() if callable(present)
-                                                        else present))])
+            present = present() if callable(present) else present
+            self._scalar(WORKER_PRESENT, t, self._step, 1.0 if present else 0.0)
 
     def _sample_laser(self, world: Any, t: float) -> None:
         if not (hasattr(world, "laser_points") or hasattr(world, "laser_ranges")
@@ -592,7 +596,6 @@ class Recorder:
     def _log_camera(self, world: Any, t: float) -> None:
         if not hasattr(world, "head_image"):
             return
-        self._flush_buffers()
         self._set_time(t, self._step)
         image = np.asarray(world.head_image(*self._camera_size))
         self._rec.log(HEAD_CAMERA, rr.Image(image).compress(jpeg_quality=75))
@@ -608,22 +611,6 @@ class Recorder:
         self._rec.log(STATIONS, rr.Points3D(np.column_stack([xy, np.full(n + 1, 0.01)]),
                                             radii=0.06, colors=[250, 200, 0], labels=labels,
                                             show_labels=True), static=True)
-
-    def _log_state(self, name: str, value: float) -> None:
-        path = f"{STATE}/{rr.escape_entity_path_part(name)}"
-        if path not in self._state_series:
-            self._state_series.add(path)
-            self._rec.log(path, rr.SeriesLines(names=name, widths=2.0), static=True)
-        self._rec.log(path, rr.Scalars(value))
-
-    def _log_violation(self, v: Any) -> None:
-        f = _as_dict(v)
-        kind = str(f.get("kind", "guarantee"))
-        level = "warn" if kind == "assumption" else "error"
-        where = f"line {f['line']}" if f.get("line") is not None else ""
-        text = (f"{kind} violated {f.get('label') or ''} {where}: {f.get('formula', '')} "
-                f"with {_fmt(_as_dict(f.get('values', {})))}")
-        self.on_event("monitor", " ".join(text.split()), level)
 
     def _log_series_styles(self) -> None:
         self._rec.log(BACKLOG, rr.SeriesLines(names="backlog", colors=[31, 119, 180], widths=2.5),

@@ -111,10 +111,10 @@ def fake_episode(observers, *, steps: int = 5, step_seconds: float = 2.0,
                 o.on_physics(world, world.time)
         record = {"step": k, "time": world.time,
                   "inputs": {"RS": k % 4, "BL": 10 + k, "O1": k == 2, "HF": k > 3, "tries": 0},
-                  "outputs": {"Go": (k + 1) % 4},
-                  "violations": [{"kind": "assumption", "label": "phi_d1", "line": 12,
-                                  "formula": "BL' >= BL - 2", "values": {"BL": 10}}]
-                  if k == 3 else []}
+                  "outputs": {"Go": (k + 1) % 4}, "action": "navigate", "mode": "strategy"}
+        if k == 3:  # the loop reports each monitor finding as an event with its level
+            for o in observers:
+                o.on_event("monitor", "assumption d1 violated at step 3", "warn")
         for o in observers:
             o.on_spec_step(record)
     for o in observers:
@@ -296,3 +296,72 @@ def test_recording_of_the_real_cell(tmp_path: Path) -> None:
                and (m.mat_rgba[m.geom_matid[g]] if m.geom_matid[g] >= 0 else m.geom_rgba[g])[3]]
     assert len(R.model_geometry(m)) == len(visible) > 40
     verify(path)
+
+
+class _Count:
+    """Counts the loop's callbacks, to check the recording row by row."""
+
+    def __init__(self) -> None:
+        self.events: list[tuple[str, str]] = []
+        self.steps = 0
+
+    def on_event(self, kind: str, text: str, level: str) -> None:
+        self.events.append((kind, level))
+
+    def on_spec_step(self, record: object) -> None:
+        self.steps += 1
+
+
+def _scenario():
+    scenario = pytest.importorskip("hri_sim.scenario")
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "paper_bl30.toml"
+    if not path.exists():
+        pytest.skip("scenarios/paper_bl30.toml is missing")
+    return scenario.load(path)
+
+
+@pytest.fixture(scope="module")
+def episode_recording(tmp_path_factory: pytest.TempPathFactory):
+    episode = pytest.importorskip("hri_sim.episode")
+    path = tmp_path_factory.mktemp("episode") / "bl30.rrd"
+    count = _Count()
+    summary = episode.run_episode(_scenario(), seed=0, duration=60.0,
+                                  observers=[R.Recorder(path), count])
+    return path, count, summary
+
+
+def test_episode_recording_rows_match_the_loop(episode_recording) -> None:
+    path, count, summary = episode_recording
+    rows = read_rows(path)
+    n_records = len(summary.trace)  # step 0 (initial state) .. the last boundary
+    assert count.steps == n_records >= 4
+    assert rows["/plots/backlog"] == n_records + 1  # + the static series style
+    assert rows["/plots/state/RS"] == n_records + 1
+    assert rows["/plots/state/Go"] == n_records + 1
+    assert rows["/events"] == n_records + len(count.events) + 1  # decisions, events, the end
+    assert rows["/world/robot/base_footprint"] == 1 + round(60.0 * 10)  # on_physics at 10 Hz
+    assert rows["/world/cell/counter/boxes"] == 1
+    verify(path)
+
+
+def test_recording_does_not_change_the_episode(episode_recording) -> None:
+    episode = pytest.importorskip("hri_sim.episode")
+    _, _, recorded = episode_recording
+    bare = episode.run_episode(_scenario(), seed=0, duration=60.0)
+    assert bare.deterministic() == recorded.deterministic()
+
+
+def test_episode_without_recorder_never_imports_rerun() -> None:
+    pytest.importorskip("hri_sim.episode")
+    root = Path(__file__).resolve().parents[1]
+    script = (
+        "import sys\n"
+        "from hri_sim import episode, scenario\n"
+        f"sc = scenario.load({str(root / 'scenarios' / 'paper_bl30.toml')!r})\n"
+        "episode.run_episode(sc, seed=0, duration=10.0)\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rerun'))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script], check=False, capture_output=True,
+                         text=True, timeout=300, cwd=root)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[]"

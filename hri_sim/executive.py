@@ -272,7 +272,7 @@ class Executive:
             tasks.append(_Task("hand_over", s.hand_over, _mark("delivered")))
         if plan.arrival_try:
             tasks.append(_Task("dropoff_try_1", lambda: s.place_on_counter(miss), _dropoff_ok))
-        elif not plan.retry:
+        elif not (plan.retry or plan.navigate):
             tasks.append(_Task("ready", lambda: s.ready(plan.go)))
         return tasks
 

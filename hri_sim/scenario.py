@@ -521,10 +521,10 @@ def loads(text: str, source: str = "<string>") -> Scenario:
     worker = _worker(checker("worker"))
     game = _game(checker("game"), worker)
     cell: CellLayout = _owned(CellLayout.from_mapping, doc.get("cell", {}), checker("cell"))
-    if getattr(cell, "n", game.positions) != game.positions:
+    if cell.positions != game.positions:
         raise ScenarioError(
-            f"{checker('cell').where()}: the cell has {cell.n} positions but [game] positions "
-            f"= {game.positions}"
+            f"{checker('cell').where()}: the cell has {cell.positions} positions but [game] "
+            f"positions = {game.positions}"
         )
     return Scenario(
         name=Path(source).stem,

@@ -1,0 +1,107 @@
+"""``hri-sim run``: one episode of a scenario in physics, with an optional Rerun recording."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+_CONTROLLERS = ("synthesized", "naive")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Registers ``SCENARIO [--seed] [--duration] [--rrd] [--summary] [--controller]``."""
+    parser.add_argument("scenario", metavar="SCENARIO", help="scenario file (scenarios/*.toml)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="episode seed (default: the scenario's [episode] seed)")
+    parser.add_argument("--duration", type=float, default=None, metavar="SECONDS",
+                        help="simulated seconds (default: the scenario's [episode] duration)")
+    parser.add_argument("--rrd", type=Path, default=None, metavar="FILE",
+                        help="write a Rerun recording of the episode to FILE")
+    parser.add_argument("--summary", type=Path, default=None, metavar="FILE.json",
+                        help="write the episode summary (with the per-step trace) as JSON")
+    parser.add_argument("--controller", choices=_CONTROLLERS, default=None,
+                        help="synthesized GR(1) strategy or the naive controller "
+                             "(default: the scenario's [episode] controller)")
+
+
+def _fail(message: str) -> int:
+    print(f"hri-sim run: error: {message}", file=sys.stderr)
+    return 2
+
+
+def _recorder(path: Path, scenario: Any) -> Any:
+    """The Rerun recorder observer, imported lazily."""
+    from hri_sim import recorder
+
+    params = scenario.game
+    try:
+        return recorder.Recorder(path, levels=params.levels, bl_min=params.bl_min_exclusive,
+                                 bl_max=params.bl_max)
+    except TypeError:  # an older signature without the bounds
+        return recorder.Recorder(path)
+
+
+def format_summary(s: Any) -> str:
+    """The short human summary printed after an episode."""
+    g, a = len(s.guarantee_violations), len(s.assumption_violations)
+    lines = [
+        f"{s.scenario} seed {s.seed} ({s.controller}): {s.sim_seconds:.0f} s simulated in "
+        f"{s.wall_seconds:.1f} s wall ({s.sim_seconds / max(s.wall_seconds, 1e-9):.0f}x real "
+        f"time), {s.physics_steps} physics steps, {s.spec_steps} spec steps",
+        f"  deliveries {s.deliveries}, pickups {s.pickups}, dropoffs {s.dropoffs} "
+        f"(tries {s.dropoff_tries}, failed {s.failed_tries}); worker away "
+        f"{s.worker_away_seconds:.0f} s",
+        f"  backlog {s.backlog_min_percent:.1f} % .. {s.backlog_max_percent:.1f} %",
+        f"  guarantee violations {g}, assumption violations {a}"
+        + (f", fallback steps {s.fallback_steps}" if s.fallback_steps else ""),
+    ]
+    for v in (*s.guarantee_violations[:5], *s.assumption_violations[:5]):
+        lines.append(f"    step {v['step']} t={v['time']:.1f}s {v['kind']}: {v['label']}: "
+                     f"{v['formula']}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Runs the episode; exit 0 when it ran (whatever the monitors found), 2 on bad input."""
+    from hri_sim.scenario import ScenarioError, load
+
+    try:
+        scenario = load(args.scenario)
+    except ScenarioError as e:
+        return _fail(str(e))
+    seed = scenario.episode.seed if args.seed is None else args.seed
+    if seed < 0:
+        return _fail(f"--seed must be >= 0, got {seed}")
+    if args.duration is not None and not args.duration > 0:
+        return _fail(f"--duration must be positive, got {args.duration}")
+    controller = args.controller or scenario.episode.controller
+    observers = []
+    if args.rrd is not None:
+        try:
+            observers.append(_recorder(args.rrd, scenario))
+        except ImportError as e:
+            return _fail(f"--rrd needs hri_sim.recorder and rerun-sdk ({e})")
+        except OSError as e:
+            return _fail(f"cannot write {args.rrd}: {e}")
+    from hri_sim.episode import run_episode
+    from synthesis.strategy import Unrealizable
+
+    try:
+        summary = run_episode(scenario, seed=seed, duration=args.duration,
+                              controller=controller, observers=observers)
+    except Unrealizable as e:
+        return _fail(f"{scenario.source}: the scenario's game is unrealizable: {e}")
+    print(format_summary(summary))
+    if args.rrd is not None:
+        print(f"  recording: {args.rrd}")
+    if args.summary is not None:
+        try:
+            args.summary.parent.mkdir(parents=True, exist_ok=True)
+            args.summary.write_text(json.dumps(summary.to_dict(), indent=1) + "\n")
+        except OSError as e:
+            return _fail(f"cannot write {args.summary}: {e}")
+        print(f"  summary: {args.summary}")
+    return 0

@@ -1,0 +1,117 @@
+"""The work cell as a ``dm_env.Environment``: one time step per spec step, action = Go.
+
+dm-control users drive the cell with their own agents: observations are the spec's inputs
+(RS, BL, O1..O{N-1}, S, c, HF, tries) as scalar arrays, the action is the commanded cell
+``Go``, and each ``step`` runs the physics through one spec step (``hri_sim.episode.Episode``).
+The runtime monitors check every step as they do for the synthesized controller, so
+:attr:`HriCellEnvironment.summary` tells whether an agent kept the guarantees.
+
+Reward: the number of completed-work items released on the Inventory counter during the step
+(the task's liveness goal). Discount: 1. The episode ends by truncation at the duration.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import dm_env
+import numpy as np
+from dm_env import specs
+
+from hri_sim.episode import Episode, EpisodeSummary
+from hri_sim.scenario import Scenario
+from hri_sim.task_spec import generate
+
+__all__ = ["HriCellEnvironment"]
+
+
+class HriCellEnvironment(dm_env.Environment):
+    """A scenario as a dm_env environment.
+
+    Args:
+        scenario: The scenario.
+        seed: Base seed; the k-th ``reset`` runs the episode seeded from ``(seed, k)``.
+        duration: Simulated seconds per episode (None: the scenario's).
+        observers: Episode observers (e.g. a recorder), passed to every episode.
+    """
+
+    def __init__(self, scenario: Scenario, *, seed: int = 0, duration: float | None = None,
+                 observers: Sequence[Any] = ()) -> None:
+        self.scenario = scenario
+        self.seed = int(seed)
+        self.duration = duration
+        self.observers = tuple(observers)
+        self._spec = generate(scenario.game)
+        self._episode: Episode | None = None
+        self._resets = 0
+        self._last_obs: dict[str, np.ndarray] | None = None
+        self._needs_reset = True
+        self.summary: EpisodeSummary | None = None
+
+    # ---- specs ----------------------------------------------------------------------------
+
+    def observation_spec(self) -> dict[str, specs.BoundedArray]:
+        """One scalar per spec input: bool for Booleans, int32 for integers, with bounds."""
+        out = {}
+        for v in self._spec.env_vars:
+            dtype = np.bool_ if v.is_bool else np.int32
+            out[v.name] = specs.BoundedArray((), dtype, v.lo, v.hi, name=v.name)
+        return out
+
+    def action_spec(self) -> specs.BoundedArray:
+        """The commanded cell Go in 0..N."""
+        go = self._spec.var("Go")
+        return specs.BoundedArray((), np.int32, go.lo, go.hi, name="Go")
+
+    # ---- dm_env protocol --------------------------------------------------------------
+
+    def _obs(self, inputs: Mapping[str, int | bool]) -> dict[str, np.ndarray]:
+        obs_spec = self.observation_spec()
+        return {k: np.asarray(inputs[k], dtype=s.dtype) for k, s in obs_spec.items()}
+
+    def episode_seed(self, k: int) -> int:
+        """The seed of the k-th episode (0-based) of this environment."""
+        return int(np.random.SeedSequence([self.seed, k]).generate_state(1)[0])
+
+    def reset(self) -> dm_env.TimeStep:
+        """Starts a new episode and returns its first time step (observation only)."""
+        if self._episode is not None and self.summary is None:
+            self._close()
+        self._episode = Episode(self.scenario, seed=self.episode_seed(self._resets),
+                                duration=self.duration, observers=self.observers)
+        self._resets += 1
+        self.summary = None
+        self._last_obs = self._obs(self._episode.start())
+        self._needs_reset = False
+        return dm_env.restart(self._last_obs)
+
+    def step(self, action: Any) -> dm_env.TimeStep:
+        """Commands Go = `action` and runs the physics until the next spec step."""
+        if self._needs_reset or self._episode is None:
+            return self.reset()
+        ep = self._episode
+        if isinstance(action, Mapping):
+            action = action["Go"]
+        go = int(np.asarray(action).reshape(()))
+        before = ep.skills.counts["dropoffs"]
+        ep.commit({"Go": go}, mode="agent")
+        inputs = ep.advance()
+        reward = float(ep.skills.counts["dropoffs"] - before)
+        if inputs is None:
+            self._close()
+            self._needs_reset = True
+            assert self._last_obs is not None
+            return dm_env.truncation(reward, self._last_obs)
+        self._last_obs = self._obs(inputs)
+        return dm_env.transition(reward, self._last_obs)
+
+    def _close(self) -> None:
+        if self._episode is not None:
+            self.summary = self._episode.summary("agent")
+            self._episode.end(self.summary)
+
+    def close(self) -> None:
+        """Ends a running episode (calls the observers' ``on_end``)."""
+        if self._episode is not None and self.summary is None:
+            self._close()

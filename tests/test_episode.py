@@ -1,0 +1,162 @@
+"""Closed-loop physics episodes: the paper's experiments, determinism, naive controller, dm_env."""
+
+from __future__ import annotations
+
+import pickle
+from pathlib import Path
+from typing import Any
+
+import dm_env
+import numpy as np
+import pytest
+
+from hri_sim.episode import EpisodeSummary, SpecStepRecord, run_episode
+from hri_sim.scenario import load, loads
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def scenario(name: str) -> Any:
+    return load(ROOT / "scenarios" / f"{name}.toml")
+
+
+class Tape:
+    """An observer that keeps everything it is told."""
+
+    def __init__(self) -> None:
+        self.calls: list[str] = []
+        self.records: list[SpecStepRecord] = []
+        self.events: list[tuple[str, str, str]] = []
+        self.items: dict[str, dict[str, np.ndarray]] = {}
+        self.world: Any = None
+
+    def _items(self, world: Any) -> dict[str, np.ndarray]:
+        return {name: world.item_position(name) for name in world.items()}
+
+    def on_start(self, world: Any) -> None:
+        self.calls.append("start")
+        self.world = world
+        self.items["start"] = self._items(world)
+
+    def on_physics(self, world: Any, t: float) -> None:
+        if not self.calls or self.calls[-1] != "physics":
+            self.calls.append("physics")
+
+    def on_spec_step(self, record: SpecStepRecord) -> None:
+        self.calls.append("spec_step")
+        self.records.append(record)
+
+    def on_event(self, kind: str, text: str, level: str) -> None:
+        self.events.append((kind, text, level))
+
+    def on_end(self, summary: EpisodeSummary) -> None:
+        self.calls.append("end")
+        self.items["end"] = self._items(self.world)
+
+
+def test_bl30_first_dropoff_fails_and_is_retried_in_physics() -> None:
+    tape = Tape()
+    s = run_episode(scenario("paper_bl30"), seed=0, duration=120.0, observers=[tape])
+    assert s.guarantee_violations == () and s.assumption_violations == ()
+    assert s.deliveries >= 1 and s.pickups >= 1 and s.dropoffs >= 1
+    assert s.failed_tries == 1 and s.dropoff_tries == 2
+    steps = [r.inputs for r in tape.records]
+    failed = [k for k, x in enumerate(steps) if x["RS"] == 0 and x["HF"] and x["tries"] == 1
+              and not x["S"]]
+    assert failed, "the first try should be reported as tries=1, !S"
+    retry = steps[failed[0] + 1]
+    assert retry["tries"] == 2 and retry["S"] and retry["HF"]
+    assert not steps[failed[0] + 2]["HF"]  # released after the successful retry
+    # The items really moved: the completed work from the worker's hand to the counter.
+    start, end = tape.items["start"]["work_0"], tape.items["end"]["work_0"]
+    assert start[0] > 4.0 and end[0] < -0.4 and abs(end[2] - 0.79) < 0.02
+    kinds = {k for k, _, _ in tape.events}
+    assert {"delivery", "pickup", "dropoff", "action"} <= kinds
+    assert tape.calls[0] == "start" and tape.calls[-1] == "end"
+    assert len(tape.records) == s.spec_steps + 1
+    assert s.backlog_min_percent > 0 and s.backlog_max_percent <= 100 * 26 / 30 + 1e-9
+
+
+def test_summary_is_picklable_and_json_ready() -> None:
+    import json
+
+    s = run_episode(scenario("paper_bl87"), seed=0, duration=25.0)
+    assert pickle.loads(pickle.dumps(s)) == s
+    d = json.loads(json.dumps(s.to_dict()))
+    for key in ("sim_seconds", "wall_seconds", "physics_steps", "spec_steps", "deliveries",
+                "dropoffs", "backlog_min_percent", "backlog_max_percent",
+                "guarantee_violations", "assumption_violations"):
+        assert key in d
+    assert d["physics_steps"] == round(25.0 / 0.002)
+    assert d["trace"][0]["inputs"]["BL"] == 26
+
+
+def test_same_seed_same_episode_bit_for_bit() -> None:
+    sc = scenario("randomized")
+    a = run_episode(sc, seed=7, duration=60.0)
+    b = run_episode(sc, seed=7, duration=60.0)
+    c = run_episode(sc, seed=8, duration=60.0)
+    assert a.deterministic() == b.deterministic()
+    assert a.deterministic() != c.deterministic()
+
+
+def test_naive_controller_is_caught_by_the_monitors() -> None:
+    s = run_episode(scenario("paper_bl30"), seed=0, duration=200.0, controller="naive")
+    labels = {v["label"] for v in s.guarantee_violations}
+    assert any("BL'<=26" in label for label in labels), labels
+    assert all(not v["after_assumption_violation"] for v in s.guarantee_violations)
+
+
+def test_faults_are_reported_as_assumption_violations() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 60.0\n[faults]\nenabled = true\n"
+               "worker_speedup = 3.0\n", "fast_worker.toml")
+    s = run_episode(sc, seed=0, duration=40.0)
+    assert any("Φd6" in v["label"] or "Φd8" in v["label"] for v in s.assumption_violations)
+    assert s.spec_steps >= 3  # the run goes on after the violation (fallback)
+
+
+def test_unknown_controller() -> None:
+    with pytest.raises(ValueError, match="controller"):
+        run_episode(scenario("paper_bl30"), seed=0, duration=1.0, controller="clever")
+
+
+def test_dm_env_environment_drives_the_cell() -> None:
+    from hri_sim.dm_env_adapter import HriCellEnvironment
+
+    env = HriCellEnvironment(scenario("paper_bl87"), seed=3, duration=35.0)
+    obs_spec, act_spec = env.observation_spec(), env.action_spec()
+    assert set(obs_spec) == {"RS", "BL", "O1", "O2", "S", "c", "HF", "tries"}
+    assert (act_spec.minimum, act_spec.maximum) == (0, 3)
+    ts = env.reset()
+    assert ts.step_type == dm_env.StepType.FIRST and int(ts.observation["BL"]) == 26
+    for name, spec in obs_spec.items():
+        spec.validate(ts.observation[name])
+    steps = 0
+    while not ts.last():
+        ts = env.step(int(ts.observation["RS"]))  # an agent that stays put
+        steps += 1
+    assert steps == 4 and ts.step_type == dm_env.StepType.LAST  # the 4th is cut at 35 s
+    assert env.summary is not None and env.summary.spec_steps == 3
+    assert env.summary.guarantee_violations == ()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper_bl30", "paper_bl40_break", "paper_bl87"])
+def test_paper_experiments_keep_the_guarantees(name: str) -> None:
+    s = run_episode(scenario(name), seed=0)
+    assert s.guarantee_violations == () and s.assumption_violations == ()
+    assert 0 < s.backlog_min_percent and s.backlog_max_percent <= 87.0
+    assert s.deliveries >= 2 and s.dropoffs >= 2
+    if name == "paper_bl40_break":
+        assert s.sim_seconds >= 1800 and s.deliveries >= 5 and s.dropoffs >= 5
+        assert s.worker_away_seconds == pytest.approx(180.0, abs=0.2)
+        assert any(r["inputs"]["O1"] for r in s.trace) and any(r["inputs"]["O2"] for r in s.trace)
+    if name == "paper_bl30":
+        assert s.failed_tries == 1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper_bl30", "paper_bl40_break", "paper_bl87"])
+def test_naive_fails_in_the_paper_experiments(name: str) -> None:
+    s = run_episode(scenario(name), seed=0, duration=600.0, controller="naive")
+    assert s.guarantee_violations

@@ -60,6 +60,9 @@ def build_cell(layout: CellLayout) -> mjcf.RootElement:
     root.option.iterations = 20
     root.option.ls_iterations = 8
     root.option.cone = "pyramidal"
+    # Sleeping islands: items resting on the counter or desk stop costing solver time; a
+    # teleport, a touch or a weld wakes them (the robot itself never sleeps: it is actuated).
+    root.option.flag.sleep = "enable"
 
     counter = root.attach(_load_part("counter.xml", "counter"))
     counter.pos = [*layout.counter_xy, 0.0]
@@ -115,6 +118,7 @@ class CellIndex:
         counter_site: Site id on the counter top where completed work goes.
         desk_site: Site id on the desk top (the in-box for deliverables).
         counter_geoms: Geom ids of the counter.
+        counter_top: Geom id of the counter's top slab.
         body_names: Names of bodies 1..nbody-1, for the recorder.
     """
 
@@ -129,6 +133,7 @@ class CellIndex:
     counter_site: int
     desk_site: int
     counter_geoms: frozenset[int]
+    counter_top: int
     body_names: tuple[str, ...]
 
     @classmethod
@@ -160,6 +165,7 @@ class CellIndex:
             counter_site=robot_mod._id(model, "site", "counter/drop_site"),
             desk_site=robot_mod._id(model, "site", "desk/inbox_site"),
             counter_geoms=counter,
+            counter_top=robot_mod._id(model, "geom", "counter/top"),
             body_names=tuple(model.body(b).name for b in range(1, model.nbody)),
         )
 
@@ -497,17 +503,29 @@ class World:
         self.set_item_pose(name, pos)
 
     def item_on_counter(self, name: str) -> bool:
-        """Returns True when `name` touches the counter and no weld holds it."""
-        return self._touches(name, self.index.counter_geoms) and not self.item_welds(name)
+        """Returns True when `name` rests on the counter top and no weld holds it.
 
-    def _touches(self, name: str, others: frozenset[int]) -> bool:
-        geoms = self._item_geoms(name)
-        d = self.data
-        for c in range(d.ncon):
-            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if (g1 in geoms and g2 in others) or (g2 in geoms and g1 in others):
-                return True
-        return False
+        Judged from geometry (the item's lowest corner within 1.5 cm of the top, inside its
+        outline, and nearly still), so it also holds for an item asleep on the counter, whose
+        contacts MuJoCo no longer computes.
+        """
+        return not self.item_welds(name) and self._rests_on(name, self.index.counter_top)
+
+    def _rests_on(self, name: str, top: int) -> bool:
+        m, d = self.model, self.data
+        mujoco.mj_kinematics(m, d)
+        body = self.index.item_body[name]
+        v = self.index.item_dof[name]
+        if np.linalg.norm(d.qvel[v:v + 3]) > 0.05:
+            return False
+        lowest = min(float(d.geom_xpos[g][2] - np.abs(d.geom_xmat[g].reshape(3, 3)[2])
+                           @ m.geom_size[g]) for g in self._item_geoms(name))
+        top_rot = d.geom_xmat[top].reshape(3, 3)
+        local = top_rot.T @ (d.xpos[body] - d.geom_xpos[top])
+        half = m.geom_size[top]
+        surface = float(d.geom_xpos[top][2] + half[2])
+        inside = abs(local[0]) <= half[0] and abs(local[1]) <= half[1]
+        return inside and -0.01 <= lowest - surface <= 0.015
 
     def counter_drop_position(self) -> np.ndarray:
         """Returns the point (m) on the counter top where completed work is put down."""

@@ -1,6 +1,8 @@
 <mujoco model="hri_cell">
   <compiler autolimits="true" angle="radian"/>
-  <option timestep="0.002" integrator="implicitfast" cone="pyramidal" iterations="20" ls_iterations="8"/>
+  <option timestep="0.002" integrator="implicitfast" cone="pyramidal" iterations="20" ls_iterations="8">
+    <flag sleep="enable"/>
+  </option>
   <visual>
     <global azimuth="120" elevation="-25" offwidth="640" offheight="480"/>
     <quality shadowsize="0"/>

@@ -207,32 +207,25 @@ class Transducer:
 
     # ------------------------------------------------------------------ choice
 
-    def options(self, s_bits: Mapping[str, bool], j: int,
-                x_bits: Mapping[str, bool] | None = None) -> tuple[BDD, BDD]:
-        """The chosen moves from state s with goal j.
+    def options(self, s_bits: Mapping[str, bool], j: int) -> tuple[BDD, BDD]:
+        """The chosen moves from state s with goal j, for every legal next input.
 
         Args:
             s_bits: The current state's bit assignment.
             j: The goal index.
-            x_bits: The next inputs' (primed) bit assignment, or None for all of them.
 
         Returns:
-            (moves that meet goal j, the other moves): BDDs over the primed bits (over y' only
-            when `x_bits` is given), functional in x': one y' for each legal x'.
+            (moves that meet goal j, the other moves): BDDs over the primed bits, functional in
+            x' (one y' for each legal x'), disjoint in x'.
         """
-        r = self.rank(j, s_bits)
-        if r < 0:
+        layers = self._restricted(s_bits, j, None)
+        if layers is None:
             return self.bdd.false, self.bdd.false
-        i = self.persist_index(j, r, s_bits)
-        fix = dict(s_bits) if x_bits is None else {**s_bits, **x_bits}
-        let = self.bdd.let
-        s1 = let(fix, self._t1[j])
-        s2 = let(fix, self._t2(j, r))
-        s3 = let(fix, self._t3(j, r, i)) if i >= 0 else self.bdd.false
-        allowed = s1 | s2 | s3
-        if x_bits is None:
-            allowed &= let(fix, self.game.env_trans)
-        allowed = self._prefer(allowed, fix)
+        s1, s2, s3, fix = layers
+        allowed = (s1 | s2 | s3) & self.bdd.let(fix, self.game.env_trans)
+        for p in self.preferences:
+            ap = allowed & self.bdd.let(fix, p)
+            allowed = ap | (allowed & ~self.bdd.exist(self.yp, ap))
         exist = self.bdd.exist
         c1 = allowed & s1
         rest = allowed & ~exist(self.yp, c1)
@@ -240,11 +233,59 @@ class Transducer:
         c23 = c2 | (rest & ~exist(self.yp, c2))
         return self._lexmin(c1), self._lexmin(c23)
 
-    def _prefer(self, allowed: BDD, fix: Mapping[str, bool]) -> BDD:
+    def choose(self, s_bits: Mapping[str, bool], j: int, x_bits: Mapping[str, bool]
+               ) -> tuple[dict[str, bool], bool] | None:
+        """The move for one concrete next input (the same choice as :meth:`options`).
+
+        Args:
+            s_bits: The current state's bit assignment.
+            j: The goal index.
+            x_bits: The next inputs' primed bit assignment (legal for ENV_TRANS).
+
+        Returns:
+            (primed output bits, whether goal j is met), or None when there is no winning move.
+        """
+        layers = self._restricted(s_bits, j, x_bits)
+        if layers is None:
+            return None
+        s1, s2, s3, fix = layers
+        false = self.bdd.false
+        allowed = s1 | s2 | s3
         for p in self.preferences:
             ap = allowed & self.bdd.let(fix, p)
-            allowed = ap | (allowed & ~self.bdd.exist(self.yp, ap))
-        return allowed
+            if ap != false:
+                allowed = ap
+        for u, met in ((allowed & s1, True), (allowed & s2, False), (allowed, False)):
+            if u != false:
+                return self._least(u), met
+        return None
+
+    def _restricted(self, s_bits: Mapping[str, bool], j: int,
+                    x_bits: Mapping[str, bool] | None
+                    ) -> tuple[BDD, BDD, BDD, dict[str, bool]] | None:
+        """rho_1, rho_2 and rho_3 for this state's ranks, restricted to the state (and x')."""
+        r = self.rank(j, s_bits)
+        if r < 0:
+            return None
+        i = self.persist_index(j, r, s_bits)
+        fix = dict(s_bits) if x_bits is None else {**s_bits, **x_bits}
+        let = self.bdd.let
+        s1 = let(fix, self._t1[j])
+        s2 = let(fix, self._t2(j, r))
+        s3 = let(fix, self._t3(j, r, i)) if i >= 0 else self.bdd.false
+        return s1, s2, s3, fix
+
+    def _least(self, u: BDD) -> dict[str, bool]:
+        """The least assignment of the primed outputs in `u` (a BDD over y' only)."""
+        out: dict[str, bool] = {}
+        let, false = self.bdd.let, self.bdd.false
+        for b in self.y_order:
+            u0 = let({b: False}, u)
+            if u0 != false:
+                out[b], u = False, u0
+            else:
+                out[b], u = True, let({b: True}, u)
+        return out
 
     def _lexmin(self, u: BDD, order: Sequence[str] | None = None) -> BDD:
         """Keeps, for every valuation of the other bits, the lexicographically least `order`."""
@@ -406,14 +447,11 @@ class Strategy:
         if bad is not None or k >= 0:
             raise AssumptionViolation(bad or self._env_trans[k], self._state, x)
         t = self.transducer
-        c1, c23 = t.options(self._bits, self._goal, t.inputs.encode(x, primed=True))
-        if c1 != t.bdd.false:
-            chosen, goal = c1, t.next_goal(self._goal)
-        elif c23 != t.bdd.false:
-            chosen, goal = c23, self._goal
-        else:
+        picked = t.choose(self._bits, self._goal, t.inputs.encode(x, primed=True))
+        if picked is None:
             raise RuntimeError("no winning move: the state is outside the winning region")
-        pick = next(iter(t.bdd.pick_iter(chosen, care_vars=set(t.yp))))
+        pick, met = picked
+        goal = t.next_goal(self._goal) if met else self._goal
         y = t.outputs.decode(pick, primed=True)
         self._state = {**x, **y}
         self._bits = t.state_coder.encode(self._state)

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as hst
-from test_check import EXAMPLES, SHARED, brute_verify, need_shared, random_specs
+from hypothesis.strategies import composite
+from test_check import EXAMPLES, SHARED, _formula, brute_verify, need_shared, random_specs
 
 from synthesis import check
 from synthesis.check import Enumerator, load_machine, verify
@@ -314,6 +315,45 @@ def test_preferences_filter_without_weakening() -> None:
     s = synthesize(forced, preferences=[parse_formula("y'", forced)])
     m = explicit(s)
     assert all(not st["y"] for st in m.states) and verify(forced, m.to_json()).ok
+
+
+@composite
+def _spec_with_preferences(draw: Any) -> tuple[Spec, list[Any]]:
+    spec = draw(random_specs())
+    refs = [(v, p) for v in spec.variables for p in (False, True)]
+    return spec, [_formula(draw, refs) for _ in range(draw(hst.integers(1, 3)))]
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_spec_with_preferences())
+def test_random_preferences_never_weaken(case: tuple[Spec, list[Any]]) -> None:
+    spec, prefs = case
+    try:
+        strat = synthesize(spec, preferences=prefs)
+    except Unrealizable:
+        return
+    doc = explicit(strat).to_json()
+    res = verify(spec, doc)
+    assert res.ok, res.reason
+    assert brute_verify(spec, load_machine(spec, doc))
+
+
+@pytest.mark.parametrize("name", ["networks.slugsin", "specification_debugging_examples/"
+                                  "single_robot_scenario.structuredslugs",
+                                  "specification_debugging_examples/"
+                                  "multi_robot_scenario.structuredslugs"])
+def test_preferences_with_assumptions(name: str) -> None:
+    need_shared()
+    spec = parse_file(EXAMPLES / name)
+    assert spec.env_prog
+    stay = []
+    for v in spec.sys_vars:  # "keep every output as it is", one preference per output
+        op = "<->" if v.is_bool else "="
+        stay.append(parse_formula(f"{v.name}' {op} {v.name}", spec))
+    for prefs in (stay, stay[::-1]):
+        machine = explicit(synthesize(spec, preferences=prefs))
+        res = verify(spec, machine.to_json())
+        assert res.ok, (name, res.reason)
 
 
 def test_stay_put_preference_on_paper_game(paper: Spec) -> None:

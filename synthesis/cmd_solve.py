@@ -133,6 +133,14 @@ def _input_errors() -> tuple[type[BaseException], ...]:
     return (SpecSyntaxError, SpecError, OSError, UnicodeDecodeError, RecursionError)
 
 
+def _warm_up() -> None:
+    """Imports the solver and the BDD backend before any timing starts (start-up cost)."""
+    from synthesis import fixpoint, game, parser  # noqa: F401
+    from synthesis.bdd import make_manager
+
+    make_manager(reorder=False)
+
+
 def _describe(report: SolveReport) -> str:
     verdict = "realizable" if report.realizable else "UNREALIZABLE"
     return (f"{report.file}: {verdict} ({report.semantics} semantics) in {report.seconds:.3f} s; "
@@ -148,6 +156,7 @@ def _emit(obj: dict[str, Any]) -> None:
 def run(args: argparse.Namespace) -> int:
     """Solves every spec given; returns the exit code."""
     errors = _input_errors()
+    _warm_up()
     any_error = False
     any_unrealizable = False
     for path in args.specs:

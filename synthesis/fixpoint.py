@@ -14,8 +14,10 @@ is quantified once per Y iterate.
 
 Two exact accelerations (both keep the fixpoint's value and its iterates):
 
-* Z is updated after each goal (``Z := Z & Y_j``, chaotic iteration); it stops after a full pass
-  without change, so in the last pass every ``mu Y`` ran with the final Z.
+* Z is updated after each goal (``Z := Z & Y_j``, chaotic iteration); it stops when every
+  goal's ``mu Y`` last ran with the current Z (a goal whose Z did not change since its last
+  run is not recomputed: ``mu Y`` is a function of Z). So every kept iterate belongs to the
+  final Z.
 * ``nu X`` for goal j, Y-iterate r and assumption i starts from its value in the previous pass
   instead of TRUE: Z and every Y-iterate only shrink from pass to pass, so that value is a
   pre-fixpoint above the new greatest fixpoint and the descending iteration reaches it.
@@ -151,22 +153,21 @@ def nu_z(game: Game) -> Solution:
     """nu Z. AND_j mu Y ... (chaotic iteration; see the module docstring)."""
     bdd = game.bdd
     z = bdd.true
-    results: list[_Attractor | None] = [None] * len(game.sys_prog)
+    m = len(game.sys_prog)
+    results: list[_Attractor | None] = [None] * m
+    used_z: list[BDD | None] = [None] * m  # the Z each goal's mu Y last ran with
     passes = 0
     y_iterations = 0
-    while True:
+    while not all(u is not None and u == z for u in used_z):
         passes += 1
-        changed = False
         for j, goal in enumerate(game.sys_prog):
+            if used_z[j] is not None and used_z[j] == z:
+                continue  # mu Y is a function of Z: same Z, same result
             att = mu_y(game, goal, z, results[j])
             results[j] = att
+            used_z[j] = z
             y_iterations += len(att.y_layers) + 1
-            z_new = z & att.y
-            if z_new != z:
-                z = z_new
-                changed = True
-        if not changed:
-            break
+            z = z & att.y
     final = [a for a in results if a is not None]
     return Solution(
         game=game,

@@ -187,3 +187,22 @@ def test_cli_model_scenario_errors_name_the_file(
     err = capsys.readouterr().err
     assert str(bad) in err and "positions" in err
     assert main(["model", "--scenario", str(tmp_path / "missing.toml")]) == 2
+
+
+def test_cli_model_reads_cell_table_without_scenario_module(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    import sys
+
+    from hri_sim import cmd_model
+
+    monkeypatch.setitem(sys.modules, "hri_sim.scenario", None)  # import fails
+    path = tmp_path / "s.toml"
+    path.write_text("[cell]\npositions = 4\nspacing = 1.3\n[game]\nx = 1\n", encoding="utf-8")
+    layout = cmd_model._layout_from(path)
+    assert (layout.positions, layout.spacing) == (4, 1.3)
+    path.write_text("[cell]\nspacing = 1.3\nbogus = 2\n", encoding="utf-8")
+    with pytest.raises(cmd_model._UserError, match=r"s.toml \[cell\]: unknown key 'bogus'"):
+        cmd_model._layout_from(path)
+    path.write_text("[cell\n", encoding="utf-8")
+    with pytest.raises(cmd_model._UserError, match="s.toml: .*line 1"):
+        cmd_model._layout_from(path)

@@ -193,9 +193,11 @@ def test_cli_model_reads_cell_table_without_scenario_module(
         monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     import sys
 
+    import hri_sim
     from hri_sim import cmd_model
 
     monkeypatch.setitem(sys.modules, "hri_sim.scenario", None)  # import fails
+    monkeypatch.delattr(hri_sim, "scenario", raising=False)
     path = tmp_path / "s.toml"
     path.write_text("[cell]\npositions = 4\nspacing = 1.3\n[game]\nx = 1\n", encoding="utf-8")
     layout = cmd_model._layout_from(path)

@@ -185,7 +185,10 @@ class DriveTo:
     tol: float = 0.02
     stop_distance: float = 0.5
     slow_radius: float = 0.25
+    laser_every: int = 2
     blocked_time: float = 0.0
+    _ticks: int = 0
+    _blocked: bool = False
 
     def tick(self, dt: float) -> Status:
         """Commands the base velocity for this tick."""
@@ -199,7 +202,10 @@ class DriveTo:
         speed = MAX_SPEED * min(1.0, dist / self.slow_radius)
         heading = (ex / dist, ey / dist) if dist > 1e-9 else (1.0, 0.0)
         look = min(self.stop_distance, dist + 0.05)  # nothing beyond the goal (counter, desk)
-        if dist > 0.05 and people_ahead(self.laser_xy(), (x, y), heading, look):
+        if self._ticks % self.laser_every == 0:  # the scan runs at half the control rate
+            self._blocked = dist > 0.05 and people_ahead(self.laser_xy(), (x, y), heading, look)
+        self._ticks += 1
+        if self._blocked:
             self.blocked_time += dt
             self.world.set_base_velocity(0.0, 0.0, 2.0 * eyaw)
             return RUNNING
@@ -354,6 +360,17 @@ class Grasp:
 # --------------------------------------------------------------------------- the library
 
 
+def _stations_of(world: Any) -> list[tuple[float, float]]:
+    """Station (x, y) for j = 0..N, from the world's layout."""
+    out: list[tuple[float, float]] = []
+    while True:
+        try:
+            x, y = world.station_xy(len(out))
+        except (ValueError, IndexError):
+            return out
+        out.append((float(x), float(y)))
+
+
 def _no_laser() -> np.ndarray:
     """No obstacle check (backing up to the desk, where only the desk is ahead)."""
     return np.zeros((0, 2))
@@ -396,11 +413,14 @@ class Skills:
         self.deliverables = tuple(deliverables)
         self.emit = emit
         self.counts = {"deliveries": 0, "pickups": 0, "dropoffs": 0}
+        self.stations = _stations_of(world)
+        self.n = len(self.stations) - 1
+        self._pan: float | None = None
 
     # ---- geometry ---------------------------------------------------------------------
 
     def _station(self, j: int) -> tuple[float, float]:
-        return tuple(self.world.station_xy(j))  # type: ignore[return-value]
+        return self.stations[j]
 
     def _drop_point(self) -> np.ndarray:
         p = np.asarray(self.world.counter_drop_position(), dtype=float).copy()
@@ -519,16 +539,6 @@ class Skills:
             ArmTo("stow", world, dict(STOW)),
         ])
 
-    def _stations_cache(self) -> list[tuple[float, float]]:
-        out = []
-        j = 0
-        while True:
-            try:
-                out.append(self._station(j))
-            except ValueError:
-                return out
-            j += 1
-
     def _tray_item(self) -> str | None:
         for name in self.deliverables:
             if "tray" in self.world.item_welds(name):
@@ -543,7 +553,7 @@ class Skills:
         it in her in-box.
         """
         world = self.world
-        n = len(self._stations_cache()) - 1
+        n = self.n
         xn, yn = self._station(n)
 
         def take() -> None:
@@ -581,20 +591,22 @@ class Skills:
 
     def _worker_bearing(self) -> tuple[float, float]:
         x, y, _ = self.world.base_pose()
-        wx, wy = self._station(len(self._stations_cache()) - 1)
+        wx, wy = self.stations[self.n]
         wx += 1.3  # the worker sits beyond the desk
         return math.atan2(wy - y, wx - x), math.hypot(wx - x, wy - y)
 
     def look_at_workstation(self) -> None:
-        """Points the head toward the workstation (the pan nearest the current one in range)."""
+        """Points the head toward the workstation (the pan nearest the last one, in range)."""
         _, _, yaw = self.world.base_pose()
         bearing, _ = self._worker_bearing()
         pan = wrap_angle(bearing - yaw)
         lo, hi = HEAD_PAN_RANGE
         options = [p for p in (pan, pan - 2 * math.pi, pan + 2 * math.pi) if lo <= p <= hi]
-        current = self.world.robot.head_joint_positions()["head_pan_joint"]
-        best = min(options, key=lambda p: abs(p - current)) if options else min(max(pan, lo), hi)
-        self.world.set_head(best, 0.0)
+        last = self._pan if self._pan is not None else 0.0
+        best = min(options, key=lambda p: abs(p - last)) if options else min(max(pan, lo), hi)
+        if self._pan is None or abs(best - self._pan) > 0.005:
+            self.world.set_head(best, 0.0)
+            self._pan = best
 
     def worker_visible(self) -> bool:
         """The head check: the worker is present and inside the head camera's field of view.

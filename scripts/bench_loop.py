@@ -1,0 +1,123 @@
+"""Closed-loop benchmark: a scenario's wall time without recording, and the loop's physics
+throughput as a ratio to bare ``mj_step`` on the same model, measured in the same run.
+
+Usage::
+
+    python scripts/bench_loop.py [--scenario scenarios/paper_bl40_break.toml] [--duration S]
+        [--seed 0] [--physics-dt DT] [--bare-seconds 60] [--json]
+
+Targets (issue 6): 30 simulated minutes in at most 30 s of wall time (60x real time), and the
+closed loop at least 0.8 of bare ``mj_step`` throughput. The bare figure steps the freshly
+reset cell (robot at home) in batches of the control tick's substeps, once before and once
+after the episode; the better of the two is used. Both are also given per second of this
+process's CPU time, which other processes on a shared machine disturb less than wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class _Clock:
+    """Observer timing the loop alone (from ``on_start`` to ``on_end``), wall and CPU."""
+
+    def on_start(self, world: object) -> None:
+        self.wall0, self.cpu0 = time.perf_counter(), time.process_time()
+
+    def on_end(self, summary: object) -> None:
+        self.wall = time.perf_counter() - self.wall0
+        self.cpu = time.process_time() - self.cpu0
+
+
+def bare_steps_per_second(scenario: object, seconds: float) -> tuple[float, float]:
+    """Bare ``World.step`` (``mj_step`` with ``nstep``) throughput of the scenario's cell.
+
+    Returns:
+        Steps per second of wall time and of this process's CPU time.
+    """
+    from hri_sim.world import World
+
+    timing = scenario.timing  # type: ignore[attr-defined]
+    world = World(scenario.cell, timestep=timing.physics_dt)  # type: ignore[attr-defined]
+    n = timing.substeps
+    batches = max(1, round(seconds / timing.control_dt))
+    world.step(n)  # warm-up
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(batches):
+        world.step(n)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    world.close()
+    return batches * n / wall, batches * n / max(cpu, 1e-9)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Runs the benchmark and prints the figures."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default=str(ROOT / "scenarios" / "paper_bl40_break.toml"))
+    parser.add_argument("--duration", type=float, default=None, help="simulated seconds")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--physics-dt", type=float, default=None,
+                        help="override the scenario's [timing] physics_dt")
+    parser.add_argument("--bare-seconds", type=float, default=60.0,
+                        help="simulated seconds of each bare measurement")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args(argv)
+
+    from hri_sim.episode import run_episode
+    from hri_sim.scenario import ScenarioError, load
+
+    try:
+        scenario = load(args.scenario)
+    except ScenarioError as e:
+        print(f"bench_loop: {e}", file=sys.stderr)
+        return 2
+    if args.physics_dt is not None:
+        timing = dataclasses.replace(scenario.timing, physics_dt=args.physics_dt)
+        scenario = dataclasses.replace(scenario, timing=timing)
+    run_episode(scenario, seed=args.seed, duration=1.0)  # solve the game once (cached)
+    bare_before = bare_steps_per_second(scenario, args.bare_seconds)
+    clock = _Clock()
+    summary = run_episode(scenario, seed=args.seed, duration=args.duration, observers=[clock])
+    bare_after = bare_steps_per_second(scenario, args.bare_seconds)
+    bare = max(bare_before[0], bare_after[0])
+    bare_cpu = max(bare_before[1], bare_after[1])
+    loop = summary.physics_steps / clock.wall
+    loop_cpu = summary.physics_steps / clock.cpu
+    result = {
+        "scenario": summary.scenario,
+        "physics_dt": scenario.timing.physics_dt,
+        "control_dt": scenario.timing.control_dt,
+        "sim_seconds": round(summary.sim_seconds, 3),
+        "wall_seconds": round(summary.wall_seconds, 3),
+        "real_time_factor": round(summary.sim_seconds / summary.wall_seconds, 1),
+        "physics_steps": summary.physics_steps,
+        "spec_steps": summary.spec_steps,
+        "loop_steps_per_second": round(loop),
+        "bare_steps_per_second": round(bare),
+        "bare_before_after": [round(bare_before[0]), round(bare_after[0])],
+        "ratio_to_bare": round(loop / bare, 3),
+        "loop_cpu_seconds": round(clock.cpu, 3),
+        "loop_steps_per_cpu_second": round(loop_cpu),
+        "bare_steps_per_cpu_second": round(bare_cpu),
+        "ratio_to_bare_cpu": round(loop_cpu / bare_cpu, 3),
+        "deliveries": summary.deliveries,
+        "guarantee_violations": len(summary.guarantee_violations),
+        "assumption_violations": len(summary.assumption_violations),
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for key, value in result.items():
+            print(f"{key:24s} {value}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

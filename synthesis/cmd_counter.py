@@ -40,10 +40,15 @@ def run(args: argparse.Namespace) -> int:
     if cs is None:
         print(f"{args.spec}: realizable; no counterstrategy exists")
         return EXIT_UNREALIZABLE
+    try:
+        size: int | None = len(cs.nodes)
+        told = f"a {size}-node counterstrategy"
+    except ValueError as e:  # too large to enumerate; the play is computed symbolically
+        size, told = None, f"a counterstrategy ({e})"
     if args.json:
-        print(play_json(cs))
+        print(play_json(cs, size))
     else:
-        print(f"{args.spec}: unrealizable; the environment wins with a {len(cs.nodes)}-node "
-              "counterstrategy. A losing play (the system's best response):")
+        print(f"{args.spec}: unrealizable; the environment wins with {told}. "
+              "A losing play (the system's best response):")
         print(cs.format_table())
     return 0

@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from synthesis.check import Enumerator, compile_clauses
@@ -282,6 +283,16 @@ class _EnvPlayer:
         u = self.bdd.let({**bits, **xp}, self.g.sys_trans)
         return [dict(a) for a in self.bdd.pick_iter(u, care_vars=set(self.g.output_bits_primed))]
 
+    def successors(self, bits: Mapping[str, bool], i: int, xp: Mapping[str, bool]
+                   ) -> list[tuple[dict[str, bool], int]]:
+        """(next state bits, next memory) for every legal system answer to `xp`."""
+        out = []
+        for yp in self.answers(bits, xp):
+            step = {**xp, **yp}
+            nxt = {b: step[b + "'"] for b in self.g.state_bits}
+            out.append((nxt, self.next_memory(bits, step, i)))
+        return out
+
     def next_memory(self, bits: Mapping[str, bool], nxt: Mapping[str, bool], i: int) -> int:
         a = self.bdd.let({**bits, **nxt}, self.g.env_prog[i])
         return (i + 1) % self.n_assume if a == self.bdd.true else i
@@ -321,24 +332,43 @@ class _EnvPlayer:
         return self._coop[j]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class CounterStrategy:
-    """An explicit environment strategy that wins against every system behaviour.
+    """An environment strategy that wins against every system behaviour.
+
+    The explicit machine (:attr:`nodes`, :attr:`initial`) is enumerated on first use; the losing
+    play is computed from the symbolic strategy directly, so it is available for games whose
+    machine is too large to enumerate.
 
     Attributes:
         spec: The (unrealizable) specification.
-        nodes: The reachable nodes; the index is the id.
-        initial: Initial node ids (one per system answer to the initial inputs).
         initial_inputs: The environment's initial inputs (None in robotics semantics).
         robotics: Whether robotics semantics was used.
     """
 
     spec: Spec
-    nodes: tuple[CounterNode, ...]
-    initial: tuple[int, ...]
     initial_inputs: Mapping[str, Value] | None
     robotics: bool
-    _player: _EnvPlayer = field(repr=False, compare=False)
+    _player: _EnvPlayer = field(repr=False)
+    _starts: tuple[Mapping[str, bool], ...] = field(repr=False)
+
+    @cached_property
+    def _machine(self) -> tuple[tuple[CounterNode, ...], tuple[int, ...]]:
+        return _explore(self._player, self._starts)
+
+    @property
+    def nodes(self) -> tuple[CounterNode, ...]:
+        """The reachable nodes (the index is the id).
+
+        Raises:
+            ValueError: More than 200,000 nodes.
+        """
+        return self._machine[0]
+
+    @property
+    def initial(self) -> tuple[int, ...]:
+        """Initial node ids (one per system answer to the initial inputs)."""
+        return self._machine[1]
 
     def to_json(self) -> dict[str, Any]:
         """JSON form: nodes with state, memory, environment move and successors."""
@@ -362,7 +392,7 @@ class CounterStrategy:
         The play ends when the system has no legal move (a SYS_INIT or SYS_TRANS line cannot
         hold) or when it repeats (a cycle along which some goal never holds).
         """
-        return _play(self)
+        return _play(self.spec, self._player, self.initial_inputs, self._starts)
 
     def format_table(self) -> str:
         """The losing play as a fixed-width text table."""
@@ -383,37 +413,34 @@ def counterstrategy(spec: Spec, *, robotics: bool = False,
     if realizable(solution, robotics=robotics):
         return None
     player = _EnvPlayer(solve_env(solution.game), robotics)
-    return _explore(spec, player)
+    x0, starts = player.initial_inputs()
+    return CounterStrategy(spec, None if x0 is None else player.inputs.decode(x0), robotics,
+                           player, tuple(starts))
 
 
-def _explore(spec: Spec, p: _EnvPlayer) -> CounterStrategy:
-    x0, starts = p.initial_inputs()
+def _explore(p: _EnvPlayer, starts: Sequence[Mapping[str, bool]]
+             ) -> tuple[tuple[CounterNode, ...], tuple[int, ...]]:
     order = tuple(p.g.state_bits)
     index: dict[tuple[tuple[bool, ...], int], int] = {}
     raw: list[tuple[dict[str, bool], int]] = []
 
-    def node(bits: dict[str, bool], i: int) -> int:
+    def node(bits: Mapping[str, bool], i: int) -> int:
         key = (tuple(bits[b] for b in order), i)
         if key not in index:
             if len(raw) >= _MAX_NODES:
                 raise ValueError(f"counterstrategy has more than {_MAX_NODES} nodes")
             index[key] = len(raw)
-            raw.append((bits, i))
+            raw.append((dict(bits), i))
         return index[key]
 
     initial = [node(s, 0) for s in starts]
     built: list[CounterNode] = []
-    unprime = {b + "'": b for b in p.g.state_bits}
     while len(built) < len(raw):
         bits, i = raw[len(built)]
         xp = p.env_move(bits, i)
-        out = []
-        for yp in p.answers(bits, xp):
-            nxt = {unprime[k]: v for k, v in {**xp, **yp}.items()}
-            out.append(node(nxt, p.next_memory(bits, {**xp, **yp}, i)))
+        out = [node(nxt, m) for nxt, m in p.successors(bits, i, xp)]
         built.append(CounterNode(p.state.decode(bits), i, p.inputs.decode(xp, "'"), tuple(out)))
-    return CounterStrategy(spec, tuple(built), tuple(initial),
-                           None if x0 is None else p.inputs.decode(x0), p.robotics, p)
+    return tuple(built), tuple(initial)
 
 
 # --------------------------------------------------------------------------- the losing play
@@ -437,68 +464,69 @@ def _blocking(spec: Spec, clauses: Sequence[Clause], cur: Mapping[str, Value],
     return "no combination of its lines"
 
 
-def _play(cs: CounterStrategy) -> list[PlayStep]:
+def _play(spec: Spec, p: _EnvPlayer, x0: Mapping[str, Value] | None,
+          starts: Sequence[Mapping[str, bool]]) -> list[PlayStep]:
     from synthesis.check import _with_ranges  # the same range clauses as the verifier
 
-    p, spec = cs._player, cs.spec
     sections = _with_ranges(spec)
-    if not cs.initial:
-        x = dict(cs.initial_inputs or {})
+    goals = sections["sys_prog"]
+    if not starts:
+        x = dict(x0 or {})
         why = _blocking(spec, sections["sys_init"], {}, x, False)
         return [PlayStep(0, x, None, f"no initial state: SYS_INIT {why} cannot hold")]
     goal = 0
-    cur = min(cs.initial, key=lambda n: _score(p, cs.nodes[n].state, goal))
+    bits, mem = min(starts, key=lambda b: _score(p, b, goal)), 0
+    order = tuple(p.g.state_bits)
     steps: list[PlayStep] = []
-    seen: dict[tuple[int, int], int] = {}
+    states: list[dict[str, Value]] = []
+    seen: dict[tuple[tuple[bool, ...], int, int], int] = {}
     for t in range(_MAX_STEPS):
-        node = cs.nodes[cur]
-        inputs = {k: node.state[k] for k in spec.input_names}
-        outputs = {k: node.state[k] for k in spec.output_names}
-        note = ""
-        if (cur, goal) in seen:
-            start = seen[(cur, goal)]
-            missing = _missed_goals(cs, steps, start, t)
+        state = p.state.decode(bits)
+        states.append(state)
+        inputs = {k: state[k] for k in spec.input_names}
+        outputs = {k: state[k] for k in spec.output_names}
+        key = (tuple(bits[b] for b in order), mem, goal)
+        if key in seen:
+            start = seen[key]
             steps.append(PlayStep(t, inputs, outputs,
                                   f"back to step {start}: the play repeats forever and "
-                                  f"SYS_LIVENESS {missing} never holds"))
+                                  f"SYS_LIVENESS {_missed_goals(goals, states[start:t])} "
+                                  "never holds"))
             return steps
-        seen[(cur, goal)] = t
-        if not node.succ:
-            why = _blocking(spec, sections["sys_safety"], node.state, node.env_move, True)
+        seen[key] = t
+        xp = p.env_move(bits, mem)
+        succ = p.successors(bits, mem, xp)
+        if not succ:
+            move = p.inputs.decode(xp, "'")
+            why = _blocking(spec, sections["sys_safety"], state, move, True)
             steps.append(PlayStep(t, inputs, outputs, ""))
-            steps.append(PlayStep(t + 1, dict(node.env_move), None,
+            steps.append(PlayStep(t + 1, move, None,
                                   f"no legal system move: SYS_TRANS {why} cannot hold"))
             return steps
-        nxt = min(node.succ, key=lambda n: _score(p, cs.nodes[n].state, goal))
-        reached = [j for j, c in enumerate(sections["sys_prog"])
-                   if evaluate(c.expr, node.state, cs.nodes[nxt].state)]
-        if goal in reached:
-            note = f"meets SYS_LIVENESS {sections['sys_prog'][goal].describe()}"
-            goal = (goal + 1) % len(sections["sys_prog"])
+        nxt, mem = min(succ, key=lambda sm: _score(p, sm[0], goal))
+        note = ""
+        if evaluate(goals[goal].expr, state, p.state.decode(nxt)):
+            note = f"meets SYS_LIVENESS {goals[goal].describe()}"
+            goal = (goal + 1) % len(goals)
         steps.append(PlayStep(t, inputs, outputs, note))
-        cur = nxt
+        bits = nxt
     steps.append(PlayStep(_MAX_STEPS, {}, None, f"stopped after {_MAX_STEPS} steps"))
     return steps
 
 
-def _score(p: _EnvPlayer, state: Mapping[str, Value], goal: int
-           ) -> tuple[int, int, tuple[int, ...]]:
-    bits = p.state.encode(state)
+def _score(p: _EnvPlayer, bits: Mapping[str, bool], goal: int
+           ) -> tuple[int, int, tuple[bool, ...]]:
     doomed = 0 if p.layer(p.sol.deadlock[:1], bits) < 0 else 1
     dist = p.layer(p.coop_layers(goal), bits)
     return (doomed, dist if dist >= 0 else 1 << 30,
-            tuple(int(state[n]) for n in p.g.spec.output_names))
+            tuple(bits[b] for b in p.outputs.min_order()))
 
 
-def _missed_goals(cs: CounterStrategy, steps: list[PlayStep], start: int, end: int) -> str:
-    from synthesis.check import _with_ranges
-
-    goals = _with_ranges(cs.spec)["sys_prog"]
-    states = [{**s.inputs, **(s.outputs or {})} for s in steps[start:end]]
-    states.append(states[0])
-    met = {j for j, g in enumerate(goals) for a, b in zip(states, states[1:], strict=False)
-           if evaluate(g.expr, a, b)}
-    missing = [goals[j].describe() for j in range(len(goals)) if j not in met]
+def _missed_goals(goals: Sequence[Clause], cycle: list[dict[str, Value]]) -> str:
+    """The goals that hold on no step of the cycle (states in order; it closes on itself)."""
+    pairs = list(zip(cycle, [*cycle[1:], cycle[0]], strict=True))
+    missing = [g.describe() for g in goals
+               if not any(evaluate(g.expr, a, b) for a, b in pairs)]
     return "; ".join(missing) if missing else "(none)"
 
 
@@ -527,11 +555,11 @@ def _show(x: Value | None) -> str:
     return str(int(x))
 
 
-def play_json(cs: CounterStrategy) -> str:
-    """The losing play and the counterstrategy's size as JSON text."""
+def play_json(cs: CounterStrategy, nodes: int | None = None) -> str:
+    """The losing play (and the counterstrategy's size, if known) as JSON text."""
     return json.dumps({
         "spec": cs.spec.source,
-        "nodes": len(cs.nodes),
+        "nodes": nodes,
         "play": [{"step": s.step, "inputs": dict(s.inputs),
                   "outputs": None if s.outputs is None else dict(s.outputs), "note": s.note}
                  for s in cs.losing_play()],

@@ -370,6 +370,8 @@ class Strategy:
             if v.name not in inputs:
                 raise ValueError(f"missing input {v.name!r}")
             x = inputs[v.name]
+            if hasattr(x, "item") and not isinstance(x, bool | int):
+                x = x.item()  # numpy scalars
             if not isinstance(x, bool | int):
                 raise ValueError(f"input {v.name}: {x!r} is not a Boolean or integer")
             out[v.name] = bool(x) if v.is_bool else int(x)

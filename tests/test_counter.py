@@ -80,6 +80,14 @@ def test_paper_game_bl8_shows_the_obstacle_trick() -> None:
     assert bls == sorted(bls, reverse=True)
 
 
+def test_cycle_names_the_missed_goal() -> None:
+    need_shared()
+    cs = counterstrategy(parse_file(EXAMPLES / "unrealizable1.slugsin"))
+    assert cs is not None
+    last = cs.losing_play()[-1]
+    assert "repeats forever" in last.note and "& a b never holds" in last.note
+
+
 def test_paper_game_bl27_fails_at_once() -> None:
     cs = counterstrategy(_paper("BL = 27"))
     assert cs is not None

@@ -266,8 +266,8 @@ def test_assumption_violations(paper: Spec, paper_strategy: Strategy) -> None:
         s.move({"RS": 0})
     with pytest.raises(ValueError, match="unknown input"):
         s.move({**good, "Go": 0})
-    nxt = {**good, "RS": y["Go"], "BL": 19}
-    assert set(s.move(nxt)) == {"Go"}
+    nxt = {**good, "RS": np.int64(y["Go"]), "BL": 19, "O1": np.bool_(False)}
+    assert set(s.move(nxt)) == {"Go"}  # numpy scalars are accepted
     assert s.input_names == paper.input_names and s.output_names == ("Go",)
 
 

@@ -1,0 +1,140 @@
+"""``gr1-synth solve``: output, JSON fields, exit codes, input errors without tracebacks."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from synthesis.cli import main
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
+
+REALIZABLE = """[INPUT]
+a
+[OUTPUT]
+b
+[SYS_TRANS]
+b' <-> a'
+[SYS_LIVENESS]
+b | !a
+"""
+
+UNREALIZABLE = """[INPUT]
+a
+[OUTPUT]
+b
+[SYS_TRANS]
+b' <-> !b
+[SYS_LIVENESS]
+b & b'
+"""
+
+# default: for a = FALSE no initial b exists (SYS_INIT a) -> unrealizable;
+# robotics: the only initial states have a = TRUE and win -> realizable
+ROBOTICS_ONLY = """[INPUT]
+a
+[OUTPUT]
+b
+[SYS_INIT]
+a
+"""
+
+BAD_INPUTS = {
+    "unknown_section.structuredslugs": ("[INPUT]\na\n[FOO]\na\n", 3),
+    "unbalanced.structuredslugs": ("[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n(a & b\n", 6),
+    "undeclared.structuredslugs": ("[INPUT]\na\n[SYS_TRANS]\nq\n", 4),
+    "empty_range.structuredslugs": ("[INPUT]\nx:5...2\n", 2),
+    "bool_compare.structuredslugs": ("[INPUT]\na\n[SYS_TRANS]\na < 3\n", 4),
+    "duplicate.structuredslugs": ("[INPUT]\na\n[OUTPUT]\na\n", 4),
+    "primed_output.structuredslugs": ("[INPUT]\na\n[OUTPUT]\nb\n[ENV_TRANS]\nb'\n", 6),
+    "output_in_env_init.structuredslugs": ("[INPUT]\na\n[OUTPUT]\nb\n[ENV_INIT]\nb\n", 6),
+}
+
+
+def _write(tmp_path: Path, name: str, text: str | bytes) -> str:
+    path = tmp_path / name
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return str(path)
+
+
+def test_realizable_spec_exits_0_with_readable_line(tmp_path: Path, capsys) -> None:
+    spec = _write(tmp_path, "ok.structuredslugs", REALIZABLE)
+    assert main(["solve", spec]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"{spec}: realizable")
+    assert out.count("\n") == 1
+
+
+def test_json_fields(tmp_path: Path, capsys) -> None:
+    spec = _write(tmp_path, "ok.structuredslugs", REALIZABLE)
+    bad = _write(tmp_path, "no.structuredslugs", UNREALIZABLE)
+    assert main(["solve", "--json", spec, bad]) == 3
+    lines = capsys.readouterr().out.splitlines()
+    first, second = (json.loads(x) for x in lines)
+    assert first["file"] == spec and first["realizable"] is True
+    assert second["file"] == bad and second["realizable"] is False
+    for key in ("seconds", "nodes_winning", "nodes_env_trans", "nodes_sys_trans", "bits",
+                "winning_states", "legal_states", "backend"):
+        assert key in first
+    assert 0 < first["seconds"] < 10
+    assert first["bits"] == 2 and first["legal_states"] == 4
+
+
+def test_reference_game_json(capsys) -> None:
+    if not REFERENCE.exists():
+        pytest.skip("shared reference folder absent")
+    assert main(["solve", "--json", str(REFERENCE)]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["realizable"] is True
+    assert report["winning_states"] == 30_180 and report["legal_states"] == 47_616
+    assert report["bits"] == 16
+
+
+def test_robotics_flag(tmp_path: Path, capsys) -> None:
+    spec = _write(tmp_path, "rob.structuredslugs", ROBOTICS_ONLY)
+    assert main(["solve", spec]) == 3
+    assert main(["solve", "--robotics", spec]) == 0
+    out = capsys.readouterr().out
+    assert "UNREALIZABLE (default semantics)" in out and "realizable (robotics semantics)" in out
+
+
+@pytest.mark.parametrize("name", sorted(BAD_INPUTS))
+def test_input_errors_name_file_and_line(tmp_path: Path, capsys, name: str) -> None:
+    text, line = BAD_INPUTS[name]
+    bad = _write(tmp_path, name, text)
+    good = _write(tmp_path, "ok.structuredslugs", REALIZABLE)
+    assert main(["solve", "--json", bad, good]) == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip()
+    assert err.startswith(f"{bad}:{line}:"), err
+    assert "Traceback" not in captured.err
+    first, second = (json.loads(x) for x in captured.out.splitlines())
+    assert first == {"file": bad, "error": err}
+    assert second["realizable"] is True  # processing continued with the next spec
+
+
+def test_missing_and_binary_files(tmp_path: Path, capsys) -> None:
+    missing = str(tmp_path / "nope.structuredslugs")
+    binary = _write(tmp_path, "garbage.slugsin", bytes(range(256)) * 4)
+    assert main(["solve", missing, binary]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2
+    assert err[0].startswith(f"{missing}:") and "cannot read" in err[0]
+    assert err[1].startswith(f"{binary}:")
+
+
+def test_module_entry_point_has_no_traceback(tmp_path: Path) -> None:
+    bad = _write(tmp_path, "bad.structuredslugs", "[INPUT]\nx:5...2\n")
+    proc = subprocess.run([sys.executable, "-m", "synthesis", "solve", bad],
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"{bad}:2:")
+    assert "Traceback" not in proc.stderr

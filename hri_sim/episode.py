@@ -311,11 +311,6 @@ class _People:
             self.world.set_person_pose(p.name, p.xy[0], p.xy[1], yaw)
         self.moving = still
 
-    def camera_points(self) -> np.ndarray:
-        """Floor positions (k, 2) of people in the corridor (for the head-camera view)."""
-        pts = [p.xy for p in self.people if p.phase != "parked"]
-        return np.asarray(pts, dtype=float).reshape(-1, 2)
-
 
 # --------------------------------------------------------------------------- worker breaks
 
@@ -435,46 +430,16 @@ class Episode:
 
     def _observe(self, result: Any) -> dict[str, int | bool]:
         """The spec inputs now (percepts -> propositions)."""
-        bl = self.backlog_params.quantize(self.backlog)
         p = propositions.percepts(
             self.world,
+            self.boxes,
             completed_items=frozenset(self.scenario.cell.work_items),
-            backlog_units=bl,
+            backlog_units=self.backlog_params.quantize(self.backlog),
             dropoff_success=None if result is None else result.dropoff_success,
             try_number=0 if result is None else result.try_number,
             previous_backlog=None if self.state is None else int(self.state["BL"]),
         )
-        inputs = propositions.spec_inputs(p, self.boxes, self.params.dropoff_tries)
-        blind = self._laser_blind_cells()
-        if blind:
-            seen = self.boxes.occupied(self._camera_people())
-            for j in blind:
-                inputs[f"O{j}"] = seen[j - 1]
-        return inputs
-
-    def _laser_blind_cells(self) -> list[int]:
-        """Corridor cells outside the base laser's field of view (then the head camera looks)."""
-        x, y, yaw = self.world.base_pose()
-        out = []
-        for j in range(1, self.params.positions):
-            sx, sy = self.boxes.stations[j]
-            if math.hypot(sx - x, sy - y) < 0.3:
-                continue
-            bearing = math.atan2(sy - y, sx - x)
-            if abs(math.atan2(math.sin(bearing - yaw), math.cos(bearing - yaw))) > 2.0:
-                out.append(j)
-        return out
-
-    def _camera_people(self) -> np.ndarray:
-        """People inside the head camera's field of view (a stand-in for person detection)."""
-        x, y, yaw = self.world.base_pose()
-        pan = self.world.robot.head_joint_positions()["head_pan_joint"]
-        pts = self.people.camera_points()
-        if len(pts) == 0:
-            return pts
-        ang = np.arctan2(pts[:, 1] - y, pts[:, 0] - x) - (yaw + pan)
-        ang = np.arctan2(np.sin(ang), np.cos(ang))
-        return pts[np.abs(ang) <= math.radians(30.0)]
+        return propositions.spec_inputs(p, self.boxes, self.params.dropoff_tries)
 
     # ---- the step protocol ------------------------------------------------------------
 

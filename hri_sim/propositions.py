@@ -11,7 +11,11 @@ input     source
 ``RS``    the base pose: the station whose (x, y) is nearest to the base centre.
 ``Oj``    the base laser: some laser hit (transformed to the world frame with the base pose)
           lies inside corridor cell j's box (the station's x ± half the cell length, its y ±
-          half the corridor width). j = 1..N-1. Only people stand in those boxes.
+          half the corridor width). j = 1..N-1. Only people stand in those boxes. When cell j
+          lies outside the laser's ±2.1 rad field of view (the robot faces the counter during
+          a drop-off), the head camera, which looks toward the workstation and so along the
+          corridor, reports it instead: a person standing in the box and inside the camera's
+          60 deg field of view (a geometric stand-in for the paper's OpenPose detector).
 ``S``     the wrist force/torque sensor during a drop-off: True when the drop-off try made in
           the step that just ended sensed contact with the counter (the executive's
           :class:`~hri_sim.skills.PlaceOnCounter` judges it; a try over the timeout is False).
@@ -28,13 +32,28 @@ input     source
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-__all__ = ["CellBoxes", "Percepts", "laser_hits_xy", "percepts", "spec_inputs"]
+__all__ = [
+    "LASER_HALF_FOV",
+    "CellBoxes",
+    "Percepts",
+    "camera_people_xy",
+    "laser_coverage",
+    "laser_hits_xy",
+    "percepts",
+    "spec_inputs",
+]
+
+LASER_HALF_FOV = 2.0
+"""Half field of view (rad) within which a cell counts as seen by the ±2.1 rad laser."""
+CAMERA_HALF_FOV = math.radians(30.0)
+"""Half the head camera's 60 deg horizontal field of view (rad)."""
 
 
 @dataclass(frozen=True)
@@ -108,6 +127,9 @@ class Percepts:
         dropoff_success: Outcome of the drop-off try made in the step, None if none was made.
         try_number: Number of that try (1, 2, ...), 0 if none.
         previous_backlog: BL at the previous boundary, None at step 0.
+        laser_sees: For each corridor cell j = 1..N-1, whether it lies in the laser's field of
+            view (empty: all do).
+        camera_xy: Floor positions of the people the head camera sees, (m, 2).
     """
 
     base_xy: tuple[float, float]
@@ -118,6 +140,8 @@ class Percepts:
     dropoff_success: bool | None = None
     try_number: int = 0
     previous_backlog: int | None = None
+    laser_sees: tuple[bool, ...] = ()
+    camera_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def spec_inputs(p: Percepts, boxes: CellBoxes, max_tries: int) -> dict[str, int | bool]:
@@ -135,8 +159,11 @@ def spec_inputs(p: Percepts, boxes: CellBoxes, max_tries: int) -> dict[str, int 
         "RS": boxes.nearest_station(p.base_xy),
         "BL": int(p.backlog_units),
     }
-    for j, occupied in enumerate(boxes.occupied(p.laser_xy), start=1):
-        out[f"O{j}"] = occupied
+    by_laser = boxes.occupied(p.laser_xy)
+    by_camera = boxes.occupied(p.camera_xy) if not all(p.laser_sees) else by_laser
+    for j in range(1, boxes.n):
+        sees = p.laser_sees[j - 1] if p.laser_sees else True
+        out[f"O{j}"] = by_laser[j - 1] if sees else by_camera[j - 1]
     out["S"] = bool(p.dropoff_success) if p.dropoff_success is not None else False
     out["c"] = p.previous_backlog is not None and p.previous_backlog == p.backlog_units
     out["HF"] = bool(p.holding is not None and p.holding_completed_work)
@@ -158,8 +185,37 @@ def laser_hits_xy(world: Any) -> np.ndarray:
     return np.column_stack([x + r * np.cos(a), y + r * np.sin(a)])
 
 
+def laser_coverage(base_pose: Sequence[float], boxes: CellBoxes) -> tuple[bool, ...]:
+    """For each corridor cell j = 1..N-1, whether the base laser's field of view covers it."""
+    x, y, yaw = base_pose
+    out = []
+    for j in range(1, boxes.n):
+        sx, sy = boxes.stations[j]
+        if math.hypot(sx - x, sy - y) < 0.3:  # the robot stands in it
+            out.append(True)
+            continue
+        rel = math.atan2(sy - y, sx - x) - yaw
+        out.append(abs(math.atan2(math.sin(rel), math.cos(rel))) <= LASER_HALF_FOV)
+    return tuple(out)
+
+
+def camera_people_xy(world: Any) -> np.ndarray:
+    """Floor positions (m, 2) of the people inside the head camera's horizontal field of view."""
+    x, y, yaw = world.base_pose()
+    pan = world.robot.head_joint_positions()["head_pan_joint"]
+    pts = [world.person_position(name) for name in world.people()]
+    pts = [p for p in pts if p[2] > -1.0]  # absent people are parked far below the floor
+    if not pts:
+        return np.zeros((0, 2))
+    xy = np.asarray(pts, dtype=float)[:, :2]
+    ang = np.arctan2(xy[:, 1] - y, xy[:, 0] - x) - (yaw + pan)
+    ang = np.arctan2(np.sin(ang), np.cos(ang))
+    return xy[np.abs(ang) <= CAMERA_HALF_FOV]
+
+
 def percepts(
     world: Any,
+    boxes: CellBoxes,
     *,
     completed_items: frozenset[str],
     backlog_units: int,
@@ -170,17 +226,20 @@ def percepts(
     """Takes a :class:`Percepts` snapshot from a world.
 
     Args:
-        world: The World (``base_pose``, ``laser_ranges``, ``laser_angles``, ``holding``).
+        world: The World (``base_pose``, ``laser_ranges``, ``laser_angles``, ``holding``,
+            ``people``, ``person_position``, ``robot.head_joint_positions``).
+        boxes: Station and corridor-cell geometry.
         completed_items: Names of the completed-work items.
         backlog_units: Quantized backlog.
         dropoff_success: Outcome of this step's drop-off try, None if none.
         try_number: Number of this step's try, 0 if none.
         previous_backlog: BL at the previous boundary, None at step 0.
     """
-    x, y, _ = world.base_pose()
+    pose = world.base_pose()
     held = world.holding()
+    sees = laser_coverage(pose, boxes)
     return Percepts(
-        base_xy=(float(x), float(y)),
+        base_xy=(float(pose[0]), float(pose[1])),
         laser_xy=laser_hits_xy(world),
         holding=held,
         holding_completed_work=held is not None and held in completed_items,
@@ -188,4 +247,6 @@ def percepts(
         dropoff_success=dropoff_success,
         try_number=try_number,
         previous_backlog=previous_backlog,
+        laser_sees=sees,
+        camera_xy=camera_people_xy(world) if not all(sees) else np.zeros((0, 2)),
     )

@@ -246,6 +246,20 @@ def test_hand_dropoff_tries_and_history() -> None:
     assert all(type(v) in (int, bool) for v in x.values())
 
 
+def test_head_camera_reports_cells_the_laser_cannot_see() -> None:
+    from hri_sim.propositions import laser_coverage
+
+    assert laser_coverage((0.0, 0.0, np.pi), BOXES) == (False, False)  # facing the counter
+    assert laser_coverage((0.0, 0.0, np.pi / 2), BOXES) == (True, True)  # facing +y
+    assert laser_coverage((3.6, 0.0, 0.0), BOXES) == (False, False)  # facing the desk
+    seen = np.array([[2.4, 0.0]])
+    x = spec_inputs(percepts(base_xy=(0.1, 0.0), laser_sees=(False, False), camera_xy=seen),
+                    BOXES, 2)
+    assert (x["O1"], x["O2"]) == (False, True)
+    x = spec_inputs(percepts(laser_sees=(True, True), camera_xy=seen), BOXES, 2)
+    assert (x["O1"], x["O2"]) == (False, False)  # the laser's view wins where it looks
+
+
 # ---------------------------------------------------------------------------- skill helpers
 
 

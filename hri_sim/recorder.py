@@ -409,6 +409,7 @@ class Recorder:
                              f"bl_max={bl_max}, levels={levels}")
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.path.open("wb").close()  # fail now, with an OSError, if it cannot be written
         self._camera_dt = 1.0 / camera_hz if camera_hz else None
         self._pose_dt = 1.0 / pose_hz
         self._laser_dt = 1.0 / laser_hz if laser_hz else None

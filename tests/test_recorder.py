@@ -266,6 +266,8 @@ def test_invalid_arguments_are_rejected(tmp_path: Path) -> None:
         R.Recorder(tmp_path / "x.rrd", pose_hz=0)
     with pytest.raises(ValueError, match="bl_max"):
         R.Recorder(tmp_path / "y.rrd", bl_max=31)
+    with pytest.raises(OSError):
+        R.Recorder(tmp_path)  # a directory
 
 
 def test_recording_of_the_real_cell(tmp_path: Path) -> None:

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
-from synthesis.check import Enumerator, compile_clauses
+from synthesis.check import Enumerator, compile_clauses, with_ranges
 from synthesis.encoding import BDD
 from synthesis.fixpoint import Solution, realizable, solve
 from synthesis.game import Game, compile_spec
@@ -466,9 +466,7 @@ def _blocking(spec: Spec, clauses: Sequence[Clause], cur: Mapping[str, Value],
 
 def _play(spec: Spec, p: _EnvPlayer, x0: Mapping[str, Value] | None,
           starts: Sequence[Mapping[str, bool]]) -> list[PlayStep]:
-    from synthesis.check import _with_ranges  # the same range clauses as the verifier
-
-    sections = _with_ranges(spec)
+    sections = with_ranges(spec)  # the same range clauses as the verifier
     goals = sections["sys_prog"]
     if not starts:
         x = dict(x0 or {})

@@ -27,12 +27,12 @@ from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from synthesis.check import compile_clauses
+from synthesis.check import compile_clauses, range_clause, with_ranges
 from synthesis.encoding import BDD
 from synthesis.explicit import ExplicitStrategy
 from synthesis.fixpoint import Solution, realizable, solve
 from synthesis.game import Game, compile_spec
-from synthesis.spec import BinOp, Clause, Compare, Expr, IntConst, Spec, Var, Variable
+from synthesis.spec import Clause, Expr, Spec, Variable
 
 __all__ = [
     "AssumptionViolation",
@@ -108,18 +108,6 @@ class _Coder:
         """Bits in the order that makes lexicographic bit minimisation = value minimisation."""
         tick = "'" if primed else ""
         return tuple(b + tick for names in self.bits for b in reversed(names))
-
-
-def _range_clauses(variables: Sequence[Variable], primed: bool) -> list[Clause]:
-    out = []
-    for v in variables:
-        if v.is_bool or (v.size & (v.size - 1)) == 0:
-            continue
-        ref = Var(v.name, primed)
-        e = BinOp("&", Compare("<=", IntConst(v.lo), ref), Compare("<=", ref, IntConst(v.hi)))
-        mark = "'" if primed else ""
-        out.append(Clause(e, 0, f"range of {v.name}", f"{v.lo} <= {v.name}{mark} <= {v.hi}"))
-    return out
 
 
 def _value_ok(v: Variable, x: Any) -> bool:
@@ -328,9 +316,10 @@ class Strategy:
         self.transducer = transducer
         self.spec: Spec = transducer.game.spec
         spec = self.spec
-        self._env_init = tuple(spec.env_init) + tuple(_range_clauses(spec.env_vars, False))
-        self._env_trans = tuple(spec.env_safety) + tuple(_range_clauses(spec.env_vars, True))
-        self._sys_init = tuple(spec.sys_init) + tuple(_range_clauses(spec.sys_vars, False))
+        sections = with_ranges(spec)
+        self._env_init = sections["env_init"]
+        self._env_trans = sections["env_safety"]
+        self._sys_init = sections["sys_init"]
         self._check_init = compile_clauses([c.expr for c in self._env_init])
         self._check_trans = compile_clauses([c.expr for c in self._env_trans])
         self._check_sys_init = compile_clauses([c.expr for c in self._sys_init])
@@ -381,11 +370,10 @@ class Strategy:
         return out
 
     def _range_violation(self, x: Mapping[str, Value], primed: bool) -> Clause | None:
+        """A range clause for the first input outside its declared range (any range size)."""
         for v in self.spec.env_vars:
             if not _value_ok(v, x[v.name]):
-                mark = "'" if primed else ""
-                return Clause(IntConst(0), 0, f"range of {v.name}",
-                              f"{v.lo} <= {v.name}{mark} <= {v.hi}")
+                return range_clause(v, primed)
         return None
 
     def initial(self, inputs: Mapping[str, Value],

@@ -157,7 +157,7 @@ def _random_play(spec: Spec, strat: Strategy, rng: np.random.Generator, steps: i
     Returns:
         (number of steps meeting the current goal, longest run of steps without one).
     """
-    ranges = check._with_ranges(spec)
+    ranges = check.with_ranges(spec)
     init = list(Enumerator(spec.env_vars, ranges["env_init"], primed=False).run({}))
     if not init:
         return 0, 0

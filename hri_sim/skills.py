@@ -371,6 +371,35 @@ def _stations_of(world: Any) -> list[tuple[float, float]]:
         out.append((float(x), float(y)))
 
 
+def _fixed(where: Callable[[], np.ndarray], offset: tuple[float, float, float]
+           ) -> Callable[[], np.ndarray]:
+    """A target fixed at `where() + offset` the first time it is asked for."""
+    memo: list[np.ndarray] = []
+
+    def target() -> np.ndarray:
+        if not memo:
+            memo.append(np.asarray(where(), dtype=float) + np.asarray(offset))
+        return memo[0]
+
+    return target
+
+
+@dataclass
+class _GraspLazy:
+    """:class:`Grasp` of the item chosen when the skill runs (``chosen[0]``)."""
+
+    name: str
+    world: Any
+    chosen: list[str]
+    _inner: Grasp | None = None
+
+    def tick(self, dt: float) -> Status:
+        """Delegates to a Grasp of the chosen item."""
+        if self._inner is None:
+            self._inner = Grasp(self.name, self.world, self.chosen[0])
+        return self._inner.tick(dt)
+
+
 def _no_laser() -> np.ndarray:
     """No obstacle check (backing up to the desk, where only the desk is ahead)."""
     return np.zeros((0, 2))
@@ -386,6 +415,8 @@ HEAD_HALF_FOV = math.radians(30.0)
 """Half the head camera's 60 deg horizontal field of view."""
 ITEM_CLEARANCE = 0.05
 """Height (m) above the counter at which the item starts its descent."""
+WORK_ITEM_HALF_HEIGHT = 0.07
+"""Half height (m) of a completed-work box (assets/cell/work_item.xml)."""
 MISS_HEIGHT = 0.10
 """Error (m) in the perceived counter height on a scripted failed try: the item stops short."""
 
@@ -455,9 +486,9 @@ class Skills:
         world = self.world
         drop = self._drop_point()
         held = world.holding()
-        half = 0.07
+        half = WORK_ITEM_HALF_HEIGHT
         if held is not None:
-            half = float(world.hand_position()[2] - world.item_position(held)[2]) + 0.07
+            half += float(world.hand_position()[2] - world.item_position(held)[2])
         above = drop + np.array([0.0, 0.0, half + ITEM_CLEARANCE])
         floor = float(drop[2] + half - 0.03 + (MISS_HEIGHT if miss else 0.0))
         return Seq("place_on_counter", [
@@ -476,20 +507,13 @@ class Skills:
                 self.counts["dropoffs"] += 1
                 self.emit("dropoff", f"{name} released on the counter", "info")
 
-        lifted: list[np.ndarray] = []
-
-        def above() -> np.ndarray:
-            """Back toward the station and up, fixed when the retreat starts."""
-            if not lifted:
-                lifted.append(np.asarray(world.hand_position()) + np.array([0.3, 0.0, 0.08]))
-            return lifted[0]
-
         return Seq("release_on_counter", [
             Call("release", release),
             Call("open", lambda: world.set_gripper(1.0)),
             Pause("let_go", world, 0.4),
             Call("restock", self.restock),
-            ServoHand("retract", world, above, FACE_COUNTER_YAW, tol=0.03, timeout=4.0),
+            ServoHand("retract", world, _fixed(world.hand_position, (0.3, 0.0, 0.08)),
+                      FACE_COUNTER_YAW, tol=0.03, timeout=4.0),
             ArmTo("stow", world, dict(STOW)),
         ])
 
@@ -511,30 +535,39 @@ class Skills:
                 return
 
     def take_work(self) -> Skill:
-        """Take the completed work from the worker's hand: reach, grasp (weld), retract."""
+        """Take the completed work from the worker's hand: reach, grasp (weld), retract.
+
+        The item is looked up when the reach starts and followed while reaching, so a break in
+        between (she puts her work down and picks it up again) does not leave a stale target.
+        """
         world = self.world
         if world.holding() in self.work_items:
             return Seq("take_work", [])
-        self._ensure_worker_has_work()
-        item = self._worker_item()
-        if item is None:
-            return Seq("take_work", [])
-        target = np.asarray(world.item_position(item), dtype=float)
-        pre = target + np.array([-0.12, 0.0, 0.0])
+        chosen: list[str] = []
+
+        def choose() -> None:
+            self._ensure_worker_has_work()
+            chosen[:] = [self._worker_item() or self.work_items[0]]
+
+        def at(offset: tuple[float, float, float]) -> Callable[[], np.ndarray]:
+            return lambda: np.asarray(world.item_position(chosen[0])) + np.asarray(offset)
 
         def picked() -> None:
-            if world.holding() == item:
+            if world.holding() == chosen[0]:
                 self.counts["pickups"] += 1
-                self.emit("pickup", f"took {item} from the worker", "info")
+                self.emit("pickup", f"took {chosen[0]} from the worker", "info")
+            else:
+                self.emit("pickup", f"could not grasp {chosen[0]}", "error")
 
         return Seq("take_work", [
             Turn("face_desk", world, FACE_DESK_YAW),
+            Call("choose_item", choose),
             Call("open", lambda: world.set_gripper(1.0)),
-            ServoHand("pre_grasp", world, lambda: pre, FACE_DESK_YAW, tol=0.02),
-            ServoHand("to_item", world, lambda: target, FACE_DESK_YAW, tol=0.012),
-            Grasp("grasp", world, item),
+            ServoHand("pre_grasp", world, at((-0.12, 0.0, 0.0)), FACE_DESK_YAW, tol=0.02),
+            ServoHand("to_item", world, at((0.0, 0.0, 0.0)), FACE_DESK_YAW, tol=0.012),
+            _GraspLazy("grasp", world, chosen),
             Call("picked", picked),
-            ServoHand("retract", world, lambda: target + np.array([-0.25, 0.0, 0.03]),
+            ServoHand("retract", world, _fixed(world.hand_position, (-0.25, 0.0, 0.03)),
                       FACE_DESK_YAW, tol=0.03, timeout=4.0),
             ArmTo("stow", world, dict(STOW)),
         ])

@@ -11,10 +11,14 @@ asked for the next action), the robot's station RS as a step plot with obstacles
 x's at station j, and the hand-full flag HF with the dropoff tries. The worker's breaks are
 shaded pink in every panel.
 
-An ``.rrd`` written by ``hri-sim run --rrd`` (``hri_sim.recorder``) is the supported input; a
-summary JSON works when it holds a ``trace``: a list of per-step records with ``time`` (s),
-``inputs`` (RS, BL, O1.., HF, tries, ...), optionally ``outputs`` (Go) and
-``backlog_percent``, ``worker_present``. Needs matplotlib (``pip install hri-cell[plot]``).
+An ``.rrd`` written by ``hri-sim run --rrd`` (``hri_sim.recorder``) is the reference input: it
+samples the worker's presence at 10 Hz. A summary JSON (``hri-sim run --summary``) works too,
+since it holds the per-step ``trace``: records with ``time`` (s), ``inputs`` (RS, BL, O1..,
+HF, tries, ...), optionally ``outputs`` (Go), ``backlog_percent`` and ``worker_present``;
+without ``worker_present`` a break is taken to be the ``paused`` seconds at the end of the
+step that waited for the worker (exact to within one action). The bounds are drawn only when
+the JSON has ``backlog_bounds_percent`` (the recording always has them). Needs matplotlib
+(``pip install hri-cell[plot]``).
 """
 
 from __future__ import annotations
@@ -159,11 +163,16 @@ def load_summary(path: Path) -> EpisodeTrace:
     t = np.array(times)
     state = {k: Series(t, np.array(v)) for k, v in values.items()
              if k != "_backlog" and len(v) == len(times)}
+    if not worker:  # the loop's trace: a step held for the worker ends with its pause
+        worker = [(0.0, 1.0)]
+        for rec in trace:
+            paused = float(rec.get("paused", 0.0) or 0.0)
+            if paused > 0:
+                worker += [(float(rec["time"]) - paused, 0.0), (float(rec["time"]), 1.0)]
     bounds = summary.get("backlog_bounds_percent", [None, None])
     return EpisodeTrace(
         backlog=Series(t, np.array(values["_backlog"])), lower=bounds[0], upper=bounds[1],
-        state=state, worker=Series(*map(np.array, zip(*worker, strict=True))) if worker else None,
-        source=path.name)
+        state=state, worker=Series(*map(np.array, zip(*worker, strict=True))), source=path.name)
 
 
 def _join(parts: Sequence[tuple[np.ndarray, np.ndarray]]) -> Series:
@@ -203,7 +212,7 @@ def plot(trace: EpisodeTrace, out: Path, *, title: str | None = None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (ax_bl, ax_rs, ax_hf) = plt.subplots(3, 1, figsize=(8.0, 6.4), sharex=True,
+    fig, (ax_bl, ax_rs, ax_hf) = plt.subplots(3, 1, figsize=(10.0, 6.4), sharex=True,
                                               gridspec_kw={"height_ratios": [3, 2, 1.6]})
     for a, b in breaks(trace.worker):
         for ax in (ax_bl, ax_rs, ax_hf):
@@ -228,7 +237,7 @@ def _backlog_panel(ax: Any, trace: EpisodeTrace) -> None:
             ax.axhline(bound, color="tab:red", ls="--", lw=1, label=f"{name} {bound:.1f} %")
     ax.set_ylabel("backlog [%]")
     ax.set_ylim(-5, 105)
-    ax.legend(loc="upper right", fontsize=7, ncol=2)
+    _legend(ax)
     ax.grid(alpha=0.3)
 
 
@@ -242,34 +251,39 @@ def _station_panel(ax: Any, trace: EpisodeTrace) -> None:
     if go is not None:
         ax.step(go.t / 60, go.v, where="post", color="tab:green", lw=1, ls=":", label="Go")
         n = max(n, int(np.nanmax(go.v)))
-    first = True
+    labelled = False
     for name, s in sorted(trace.state.items()):
         m = _OBSTACLE.match(name)
-        if m is None:
+        hit = s.v > 0.5 if m is not None else None
+        if hit is None or not hit.any():
             continue
-        hit = s.v > 0.5
         ax.plot(s.t[hit] / 60, np.full(hit.sum(), int(m.group(1))), "x", color="k", ms=7,
-                mew=1.5, label="obstacle" if first else None)
-        first = False
+                mew=1.5, label=None if labelled else "obstacle O_j")
+        labelled = True
     ticks = list(range(n + 1))
     ax.set_yticks(ticks, [("0 inventory" if j == 0 else f"{j} workstation" if j == n and n
                            else str(j)) for j in ticks])
     ax.set_ylim(-0.4, n + 0.4)
     ax.set_ylabel("station")
-    ax.legend(loc="upper right", fontsize=7, ncol=3)
+    _legend(ax)
     ax.grid(alpha=0.3)
 
 
 def _hand_panel(ax: Any, trace: EpisodeTrace) -> None:
-    for name, color in (("HF", "tab:orange"), ("tries", "tab:purple")):
+    for name, color, style in (("HF", "tab:orange", "-"), ("tries", "tab:purple", "--")):
         s = trace.state.get(name)
         if s is not None:
-            ax.step(s.t / 60, s.v, where="post", color=color, lw=1.5, label=name)
+            ax.step(s.t / 60, s.v, where="post", color=color, lw=1.5, ls=style, label=name)
     ax.set_ylabel("HF, tries")
     ax.set_yticks([0, 1, 2])
     ax.set_ylim(-0.2, 2.3)
-    ax.legend(loc="upper right", fontsize=7, ncol=2)
+    _legend(ax)
     ax.grid(alpha=0.3)
+
+
+def _legend(ax: Any) -> None:
+    """Legend outside the axes on the right, so it never hides data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
 
 
 # ---- command line ----------------------------------------------------------------------

@@ -92,3 +92,34 @@ def test_unreadable_input_gives_a_clear_error(tmp_path: Path, capsys: pytest.Cap
     err = capsys.readouterr().err
     assert err.startswith(f"plot_episode: {src}") and message in err
     assert not (tmp_path / "x.png").exists()
+
+
+def test_loop_trace_pauses_become_breaks(tmp_path: Path) -> None:
+    trace = [{"step": k, "time": 10.0 * k + (100.0 if k >= 5 else 0.0),
+              "inputs": {"RS": 0, "BL": 15, "HF": False, "tries": 0}, "outputs": {"Go": 0},
+              "backlog_percent": 50.0, "paused": 100.0 if k == 5 else 0.0} for k in range(8)]
+    src = tmp_path / "loop.json"
+    src.write_text(json.dumps({"trace": trace}))
+    loaded = P.load(src)
+    assert P.breaks(loaded.worker) == [(50.0, 150.0)]
+    assert loaded.upper is None  # the summary has no bounds: none drawn
+
+
+def test_recording_and_summary_of_one_episode_agree(tmp_path: Path) -> None:
+    episode = pytest.importorskip("hri_sim.episode")
+    scenario = pytest.importorskip("hri_sim.scenario")
+    src = Path(__file__).resolve().parents[1] / "scenarios" / "paper_bl30.toml"
+    if not src.exists():
+        pytest.skip("scenarios/paper_bl30.toml is missing")
+    rrd = tmp_path / "bl30.rrd"
+    summary = episode.run_episode(scenario.load(src), seed=0, duration=60.0,
+                                  observers=[Recorder(rrd)])
+    js = tmp_path / "bl30.json"
+    js.write_text(json.dumps(summary.to_dict()))
+    a, b = P.load(rrd), P.load(js)
+    assert np.allclose(a.backlog.t, b.backlog.t) and np.allclose(a.backlog.v, b.backlog.v)
+    for name in ("RS", "Go", "HF", "tries", "O1", "O2"):
+        assert np.array_equal(a.state[name].v, b.state[name].v), name
+    out = tmp_path / "bl30.png"
+    assert P.main([str(rrd), "--out", str(out), "--title", "bl30"]) == 0
+    assert out.read_bytes().startswith(_PNG)

@@ -36,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--format", choices=("json", "slugs-json", "dot"), default="json",
                         help="export format (default: json)")
     parser.add_argument("--out", metavar="FILE", default="-", help="output file (default: stdout)")
+    parser.add_argument("--initial", choices=("all", "chosen"), default="all",
+                        help="initial nodes: every winning initial state (default, as Slugs) or "
+                             "the controller's one choice per initial input")
 
 
 def load_spec(path: str) -> Any:
@@ -94,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
             controller = synthesize(spec, robotics=args.robotics, preferences=prefs)
         except SpecError as e:
             raise InputError(f"{args.spec}:0: {e}") from None
-        machine = explicit(controller)
+        machine = explicit(controller, all_initial=args.initial == "all")
         if args.format == "dot":
             try:
                 text = machine.to_dot()

@@ -484,16 +484,19 @@ def strategy_of(solution: Solution, *, robotics: bool = False,
     return Strategy(Transducer(solution, preferences, robotics=robotics))
 
 
-def explicit(strategy_or_solution: Strategy | Solution | Transducer) -> ExplicitStrategy:
+def explicit(strategy_or_solution: Strategy | Solution | Transducer, *,
+             all_initial: bool = True) -> ExplicitStrategy:
     """Enumerates the reachable Mealy machine of a strategy.
 
-    Nodes are (full valuation, goal index); the initial nodes are, for each input valuation of
-    ENV_INIT, the controller's initial choice (default semantics), or every state of
-    ``theta_e & theta_s`` (robotics semantics). Each node has one successor per legal next input.
+    Nodes are (full valuation, goal index), starting with goal 0; each node has one successor
+    per legal next input.
 
     Args:
         strategy_or_solution: A controller, its transducer, or a realizable solution (then the
             default strategy without preferences is used).
+        all_initial: Start from every winning initial state, ``theta_e & theta_s & Z`` (as
+            Slugs does; required for robotics semantics). When False (default semantics only),
+            start from the controller's one initial choice per ENV_INIT input.
 
     Raises:
         Unrealizable: A solution that is not realizable.
@@ -504,23 +507,20 @@ def explicit(strategy_or_solution: Strategy | Solution | Transducer) -> Explicit
         t = strategy_or_solution
     else:
         t = strategy_of(strategy_or_solution).transducer
-    return _enumerate(t)
+    return _enumerate(t, all_initial)
 
 
-def _initial_states(t: Transducer) -> list[dict[str, bool]]:
+def _initial_states(t: Transducer, all_initial: bool) -> list[dict[str, bool]]:
     g = t.game
     bdd = t.bdd
-    if t.robotics:
+    if all_initial or t.robotics:
         u = g.env_init & g.sys_init & t.solution.winning
         return [dict(a) for a in bdd.pick_iter(u, care_vars=set(g.state_bits))]
     out = []
     for a in bdd.pick_iter(g.env_init, care_vars=set(g.input_bits)):
-        x = t.inputs.decode(a)
-        u = t.initial_choice(x)
-        if u == bdd.false:
-            continue
-        pick = next(iter(bdd.pick_iter(u, care_vars=set(g.output_bits))))
-        out.append({**a, **pick})
+        u = t.initial_choice(t.inputs.decode(a))
+        if u != bdd.false:
+            out.append({**a, **next(iter(bdd.pick_iter(u, care_vars=set(g.output_bits))))})
     return out
 
 
@@ -564,7 +564,7 @@ def _minterms(bdd: Any, u: BDD, order: Sequence[str], care: set[str]
             yield tuple(base)
 
 
-def _enumerate(t: Transducer) -> ExplicitStrategy:
+def _enumerate(t: Transducer, all_initial: bool) -> ExplicitStrategy:
     g = t.game
     bdd = t.bdd
     order = tuple(g.state_bits)
@@ -585,7 +585,7 @@ def _enumerate(t: Transducer) -> ExplicitStrategy:
             succ.append([])
         return idx
 
-    initial = [node((tuple(s[b] for b in order), 0)) for s in _initial_states(t)]
+    initial = [node((tuple(s[b] for b in order), 0)) for s in _initial_states(t, all_initial)]
     head = 0
     while head < len(states):
         j = ranks[head]

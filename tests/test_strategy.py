@@ -97,8 +97,10 @@ def test_robotics_semantics() -> None:
     tiny = parse_structured("[INPUT]\na\n[OUTPUT]\nx\n[SYS_TRANS]\nx' <-> a'\n")
     m = explicit(synthesize(tiny, robotics=True))
     assert len(m.initial) == 4 and verify(tiny, m.to_json(), robotics=True).ok
-    m = explicit(synthesize(tiny))
-    assert len(m.initial) == 2
+    m = explicit(synthesize(tiny))  # all winning initial states, as Slugs
+    assert len(m.initial) == 4 and verify(tiny, m.to_json(), robotics=True).ok
+    m = explicit(synthesize(tiny), all_initial=False)  # the controller's choice per input
+    assert len(m.initial) == 2 and verify(tiny, m.to_json()).ok
     assert not verify(tiny, m.to_json(), robotics=True).ok
 
 
@@ -209,7 +211,7 @@ def test_random_moves_examples(name: str) -> None:
 
 
 def test_move_agrees_with_explicit_machine(paper: Spec, paper_strategy: Strategy) -> None:
-    machine = explicit(paper_strategy)
+    machine = explicit(paper_strategy, all_initial=False)
     rng = np.random.default_rng(11)
     inputs = paper.input_names
     for _ in range(5):
@@ -303,7 +305,8 @@ def test_move_latency_paper_game(paper: Spec, paper_strategy: Strategy) -> None:
 
 def test_preferences_filter_without_weakening() -> None:
     free = parse_structured("[INPUT]\na\n[OUTPUT]\ny\n")
-    assert explicit(synthesize(free)).states[0]["y"] is False  # lowest value first
+    m = explicit(synthesize(free), all_initial=False)
+    assert all(not st["y"] for st in m.states)  # lowest value first
     want = synthesize(free, preferences=[parse_formula("y'", free)])
     want.initial({"a": False})
     assert all(want.move({"a": a})["y"] for a in (True, False, True))
@@ -314,7 +317,8 @@ def test_preferences_filter_without_weakening() -> None:
     forced = parse_structured("[INPUT]\na\n[OUTPUT]\ny\n[SYS_TRANS]\n!y'\n")
     s = synthesize(forced, preferences=[parse_formula("y'", forced)])
     m = explicit(s)
-    assert all(not st["y"] for st in m.states) and verify(forced, m.to_json()).ok
+    assert all(not m.states[t]["y"] for out in m.succ for t in out)
+    assert verify(forced, m.to_json()).ok
 
 
 @composite

@@ -93,7 +93,7 @@ class Kit:
         backend: ``"cudd"`` or ``"autoref"``.
         and_exists: ``(u, v, qvars) -> exists qvars. u & v``.
         or_forall: ``(u, v, qvars) -> forall qvars. u | v``.
-        swap: ``(u, pairs) -> u`` with each pair's variables exchanged (pairs: a -> b).
+        swap: ``(u, pairs) -> u`` with each pair's variables exchanged (pairs: a dict a -> b).
     """
 
     manager: BDDManager
@@ -120,9 +120,8 @@ def kit_for(manager: BDDManager) -> Kit:
     if backend == "cudd":
         cudd = importlib.import_module("dd.cudd")
 
-        def swap_cudd(u: Any, pairs: Mapping[str, str]) -> Any:
-            return manager._swap(u, dict(pairs))  # type: ignore[attr-defined]
-
+        # Cudd_bddSwapVariables; `pairs` must be a dict (dd checks it, never modifies it)
+        swap_cudd = manager._swap  # type: ignore[attr-defined]
         return Kit(manager, backend, cudd.and_exists, cudd.or_forall, swap_cudd)
 
     def and_exists(u: Any, v: Any, qvars: Sequence[str]) -> Any:

@@ -78,7 +78,8 @@ class _Attractor:
     x_limit: tuple[BDD, ...]
 
 
-def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None) -> BDD:
+def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None,
+         stay: BDD | None = None) -> tuple[BDD, BDD]:
     """nu X. cox(reach | (rho_s & !A_i & X')), where `reach` is already ``exists y'. rho_s & T``.
 
     Args:
@@ -86,20 +87,27 @@ def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None) -> B
         reach: ``exists y'. rho_s & ((G_j & Z') | Y')`` (unprimed bits and primed inputs).
         assumption: A_i (a transition predicate).
         start: A pre-fixpoint above the greatest fixpoint (TRUE when None).
+        stay: ``exists y'. rho_s & !A_i`` if already known (the first step from TRUE).
 
     Returns:
-        The greatest fixpoint (unprimed bits).
+        The greatest fixpoint X (unprimed bits) and X' (its primed copy).
     """
     bdd = game.bdd
+    env_forall, sys_exists, prime = game.env_forall, game.sys_exists, game.prime
     if assumption == bdd.true:
-        return game.env_forall(reach)
+        x = env_forall(reach)
+        return x, prime(x)
     not_a = ~assumption
-    x = bdd.true if start is None else start
+    if start is None or start == bdd.true:
+        # X = TRUE: the target is reach | (rho_s & !A_i), independent of X
+        x = env_forall(reach | (sys_exists(not_a) if stay is None else stay))
+    else:
+        x = start
     while True:
-        moves = reach | game.sys_exists(not_a & game.prime(x))
-        x_new = game.env_forall(moves)
+        x_primed = prime(x)
+        x_new = env_forall(reach | sys_exists(not_a & x_primed))
         if x_new == x:
-            return x
+            return x, x_primed
         x = x_new
 
 
@@ -116,22 +124,25 @@ def mu_y(game: Game, goal: BDD, z: BDD, warm: _Attractor | None = None) -> _Attr
         The least fixpoint with its iterates.
     """
     bdd = game.bdd
-    to_goal = game.sys_exists(goal & game.prime(z))
-    y = bdd.false
+    sys_exists, prime = game.sys_exists, game.prime
+    to_goal = sys_exists(goal & prime(z))
+    stays = tuple(sys_exists(~a) for a in game.env_prog)
+    assumptions = tuple(enumerate(game.env_prog))
+    y = y_primed = bdd.false
     layers: list[BDD] = []
     xs_per_layer: list[tuple[BDD, ...]] = []
     while True:
         r = len(layers)
-        reach = to_goal if y == bdd.false else to_goal | game.sys_exists(game.prime(y))
-        xs = tuple(
-            nu_x(game, reach, a, _warm_start(warm, r, i)) for i, a in enumerate(game.env_prog)
-        )
+        reach = to_goal if y == bdd.false else to_goal | sys_exists(y_primed)
+        pairs = [nu_x(game, reach, a, _warm_start(warm, r, i), stays[i]) for i, a in assumptions]
+        xs = tuple(x for x, _ in pairs)
         y_new = _disjoin(bdd, xs)
         if y_new == y:
             return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs)
         layers.append(y_new)
         xs_per_layer.append(xs)
         y = y_new
+        y_primed = _disjoin(bdd, [xp for _, xp in pairs])
 
 
 def _warm_start(warm: _Attractor | None, r: int, i: int) -> BDD | None:

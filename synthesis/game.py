@@ -120,11 +120,11 @@ class Game:
 
     def prime(self, u: BDD) -> BDD:
         """`u` over primed bits (u must be over unprimed bits)."""
-        return self.encoding.prime(u)
+        return self._swap(u, self._pairs)
 
     def unprime(self, u: BDD) -> BDD:
         """`u` over unprimed bits (u must be over primed bits)."""
-        return self.encoding.unprime(u)
+        return self._swap(u, self._pairs)
 
     def expr_to_bdd(self, expr: Any) -> BDD:
         """Compiles a formula of the spec's variables (see :class:`Encoding`)."""
@@ -154,17 +154,25 @@ class Game:
             The states (unprimed bits) from which the system can force `target` in one step
             or the environment must break rho_e.
         """
-        kit = self.encoding.kit
-        sys_moves = kit.and_exists(self.sys_trans, target, self.output_bits_primed)
-        return kit.or_forall(~self.env_trans, sys_moves, self.input_bits_primed)
+        return self.env_forall(self.sys_exists(target))
 
     def sys_exists(self, target: BDD) -> BDD:
         """exists y'. rho_s & target (the system half of :meth:`cpre`)."""
-        return self.encoding.kit.and_exists(self.sys_trans, target, self.output_bits_primed)
+        return self._and_exists(self.sys_trans, target, self._yp)
 
     def env_forall(self, sys_moves: BDD) -> BDD:
         """forall x'. rho_e -> sys_moves (the environment half of :meth:`cpre`)."""
-        return self.encoding.kit.or_forall(~self.env_trans, sys_moves, self.input_bits_primed)
+        return self._or_forall(self._not_env_trans, sys_moves, self._xp)
+
+    def __post_init__(self) -> None:
+        kit = self.encoding.kit
+        object.__setattr__(self, "_swap", kit.swap)
+        object.__setattr__(self, "_pairs", dict(self.encoding.prime_pairs))
+        object.__setattr__(self, "_and_exists", kit.and_exists)
+        object.__setattr__(self, "_or_forall", kit.or_forall)
+        object.__setattr__(self, "_not_env_trans", ~self.env_trans)
+        object.__setattr__(self, "_yp", self.encoding.output_bits_primed)
+        object.__setattr__(self, "_xp", self.encoding.input_bits_primed)
 
     def stats(self) -> GameStats:
         """Sizes of the compiled BDDs."""

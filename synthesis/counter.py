@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
-from synthesis.check import Enumerator, compile_clauses, with_ranges
+from synthesis.check import Enumerator, compile_mask, with_ranges
 from synthesis.encoding import BDD
 from synthesis.fixpoint import Solution, realizable, solve
 from synthesis.game import Game, compile_spec
@@ -46,6 +46,7 @@ __all__ = [
 Value = int | bool
 _MAX_NODES = 200_000
 _MAX_STEPS = 1000
+_MAX_EXPLAIN = 1 << 16
 
 
 # --------------------------------------------------------------------------- the dual fixpoint
@@ -448,19 +449,27 @@ def _explore(p: _EnvPlayer, starts: Sequence[Mapping[str, bool]]
 
 def _blocking(spec: Spec, clauses: Sequence[Clause], cur: Mapping[str, Value],
               given: Mapping[str, Value], primed: bool) -> str:
-    """Explains why no output valuation satisfies `clauses` (the first line every one breaks)."""
-    outs = [v for v in spec.sys_vars]
-    fail_all: list[int] | None = None
-    check = compile_clauses([c.expr for c in clauses])
-    for y in Enumerator(outs, (), primed=primed).run({}):
+    """Explains why no output valuation satisfies `clauses`: a line that every one breaks.
+
+    Args:
+        spec: The specification.
+        clauses: The system's INIT or TRANS lines (with range constraints).
+        cur: The current state (TRANS) or {} (INIT).
+        given: The environment's (next) inputs.
+        primed: True for TRANS (outputs are next-state values).
+    """
+    mask = compile_mask([c.expr for c in clauses])
+    full_mask = (1 << len(clauses)) - 1
+    common = full_mask  # lines broken by every output valuation seen so far
+    for count, y in enumerate(Enumerator(spec.sys_vars, (), primed=primed).run({})):
         full = {**given, **y}
-        c, n = (cur, full) if primed else (full, None)
-        failing = {k for k, cl in enumerate(clauses) if not evaluate(cl.expr, c, n)}
-        fail_all = sorted(failing) if fail_all is None else [k for k in fail_all if k in failing]
-        if check(c, n) < 0:
-            return ""
-    if fail_all:
-        return clauses[fail_all[0]].describe()
+        holds = mask(cur, full) if primed else mask(full, None)
+        common &= ~holds
+        if common == 0 or count >= _MAX_EXPLAIN:
+            break
+    if common:
+        k = (common & -common).bit_length() - 1
+        return clauses[k].describe()
     return "no combination of its lines"
 
 

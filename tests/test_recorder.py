@@ -367,3 +367,19 @@ def test_episode_without_recorder_never_imports_rerun() -> None:
                          text=True, timeout=300, cwd=root)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_default_blueprint_is_stored_in_the_file(tmp_path: Path) -> None:
+    path = tmp_path / "bp.rrd"
+    fake_episode([R.Recorder(path)], steps=1)
+    reader = rr.chunk.RrdReader(path)
+    (blueprint,) = reader.blueprints()
+    origins, kinds = [], []
+    for chunk in reader.stream(store=blueprint):
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:space_origin" in batch.schema.names:
+            origins += [x[0] for x in batch.column("ViewBlueprint:space_origin").to_pylist()]
+            kinds += [x[0] for x in batch.column("ViewBlueprint:class_identifier").to_pylist()]
+    assert sorted(zip(origins, kinds, strict=True)) == [
+        ("/events", "TextLog"), ("/plots/backlog", "TimeSeries"), ("/plots/state", "TimeSeries"),
+        ("/plots/wrist_force", "TimeSeries"), ("/world", "3D")]

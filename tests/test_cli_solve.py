@@ -138,3 +138,11 @@ def test_module_entry_point_has_no_traceback(tmp_path: Path) -> None:
     assert proc.returncode == 2
     assert proc.stderr.startswith(f"{bad}:2:")
     assert "Traceback" not in proc.stderr
+
+
+def test_input_error_outranks_unrealizable(tmp_path: Path, capsys) -> None:
+    no = _write(tmp_path, "no.structuredslugs", UNREALIZABLE)
+    bad = _write(tmp_path, "bad.structuredslugs", "[INPUT]\nx:5...2\n")
+    assert main(["solve", no, bad]) == 2
+    out = capsys.readouterr().out
+    assert out.startswith(f"{no}: UNREALIZABLE")

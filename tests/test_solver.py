@@ -241,3 +241,36 @@ def test_unrealizable_example_has_losing_initial_inputs() -> None:
     losing = losing_initial_inputs(solution)
     game = solution.game
     assert losing == ~game.bdd.var("a")
+
+
+# ------------------------------------------------------------------ an independent solver
+
+
+def _omega_winning(game):
+    """omega's GR(1) solver (state-based; Mealy, Slugs' default) on the game's own BDDs."""
+    gr1 = pytest.importorskip("omega.games.gr1")
+    trl = pytest.importorskip("omega.symbolic.temporal")
+    aut = trl.Automaton()
+    aut.bdd = game.bdd
+    aut.declare_variables(**{b: "bool" for b in game.state_bits})
+    aut.varlist.update(env=list(game.input_bits), sys=list(game.output_bits))
+    aut.prime_varlists()
+    aut.init.update(env=game.env_init, sys=game.sys_init)
+    aut.action.update(env=game.env_trans, sys=game.sys_trans)
+    aut.win["<>[]"] = [~a for a in game.env_prog]
+    aut.win["[]<>"] = list(game.sys_prog)
+    aut.moore, aut.plus_one, aut.qinit = False, False, r"\A \E"
+    z, _, _ = gr1.solve_streett_game(aut)
+    return z
+
+
+@pytest.mark.parametrize("n", [3, 16, 37])
+def test_omega_agrees_on_the_corridor(n: int) -> None:
+    game = compile_spec(corridor(n))
+    assert solve(game).winning == _omega_winning(game)
+
+
+def test_omega_agrees_on_the_paper_game() -> None:
+    _need(REFERENCE)
+    game = compile_spec(parse_file(REFERENCE))
+    assert solve(game).winning == _omega_winning(game)  # liveness there is state-based

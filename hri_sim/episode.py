@@ -52,6 +52,7 @@ from hri_sim.executive import Executive, StepPlan
 from hri_sim.scenario import CONTROLLERS, Scenario
 from hri_sim.skills import Skills
 from hri_sim.task_spec import WorkCellParams, generate
+from synthesis.strategy import AssumptionViolation
 
 __all__ = [
     "Episode",
@@ -332,12 +333,12 @@ def _breaks(scenario: Scenario, duration: float, rng: np.random.Generator
 
 
 class Episode:
-    """One episode, steppable one spec step at a time (used by :func:`run_episode` and the
-    ``dm_env`` adapter).
+    """One episode, steppable one spec step at a time.
 
-    Call :meth:`start` (returns the initial inputs), then alternately :meth:`commit` (the
-    outputs chosen for the current inputs) and :meth:`advance` (runs physics until the next
-    boundary; returns its inputs, or None when the duration is over).
+    :func:`run_episode` and the ``dm_env`` adapter drive it. Call :meth:`start` (returns the
+    initial inputs), then alternately :meth:`commit` (the outputs chosen for the current
+    inputs) and :meth:`advance` (runs physics until the next boundary; returns its inputs, or
+    None when the duration is over).
 
     Args:
         scenario: The scenario.
@@ -589,7 +590,7 @@ class _Driver:
         """Outputs for the initial inputs."""
         try:
             return dict(self.controller.initial(inputs)), self.mode
-        except Exception as e:  # noqa: BLE001 - AssumptionViolation or no winning output
+        except (AssumptionViolation, ValueError) as e:  # ENV_INIT broken / not winning
             return self._break(inputs, e)
 
     def next(self, inputs: Mapping[str, Any]) -> tuple[dict[str, int], str]:
@@ -597,17 +598,13 @@ class _Driver:
         if not self.broken:
             try:
                 return dict(self.controller.move(inputs)), self.mode
-            except (RuntimeError, ValueError) as e:
-                return self._break(inputs, e)
-            except Exception as e:  # noqa: BLE001 - strategy.AssumptionViolation
-                if type(e).__name__ != "AssumptionViolation":
-                    raise
+            except (AssumptionViolation, RuntimeError) as e:
                 return self._break(inputs, e)
         if int(inputs["RS"]) == 0 and not inputs["HF"]:
             try:
                 self.controller.reset()
                 out = dict(self.controller.initial(inputs))
-            except Exception:  # noqa: BLE001 - ENV_INIT not met yet / not winning
+            except (AssumptionViolation, ValueError):  # ENV_INIT not met yet / not winning
                 pass
             else:
                 self.broken = False
@@ -624,9 +621,12 @@ class _Driver:
 
 
 def _fallback(inputs: Mapping[str, Any], params: WorkCellParams) -> dict[str, int]:
-    """A safe move after the assumptions broke: one legal cell toward the Inventory with a full
-    hand or a comfortable backlog (to restart the strategy there), toward the worker when her
-    backlog runs low; never into a cell where a person is seen."""
+    """A legal move after the assumptions broke (the strategy has none).
+
+    One cell toward the Inventory with a full hand or a comfortable backlog (to restart the
+    strategy there), toward the worker when her backlog runs low; never into a cell where a
+    person is seen.
+    """
     n = params.positions
     here = int(inputs["RS"])
     low = params.initial_backlog[0] if params.initial_backlog else params.bl_max // 3

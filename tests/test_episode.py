@@ -160,3 +160,61 @@ def test_paper_experiments_keep_the_guarantees(name: str) -> None:
 def test_naive_fails_in_the_paper_experiments(name: str) -> None:
     s = run_episode(scenario(name), seed=0, duration=600.0, controller="naive")
     assert s.guarantee_violations
+
+
+class Clearance:
+    """Observer: the least distance between the robot's base and any person in the corridor."""
+
+    def __init__(self) -> None:
+        self.least = np.inf
+
+    def on_physics(self, world: Any, t: float) -> None:
+        x, y, _ = world.base_pose()
+        for name in world.people():
+            px, py, pz = world.person_position(name)
+            if pz > -1.0 and abs(py) < 0.6:
+                self.least = min(self.least, float(np.hypot(px - x, py - y)))
+
+
+def test_robot_stops_for_a_person_in_its_target_cell() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 50.0\n[faults]\nenabled = true\n"
+               "intrude_target_prob = 1.0\n", "intruder.toml")
+    clearance = Clearance()
+    tape = Tape()
+    s = run_episode(sc, seed=0, duration=60.0, observers=[clearance, tape])
+    assert any(k == "people" and "fault" in text for k, text, _ in tape.events)
+    labels = {v["label"] for v in s.assumption_violations}
+    assert any("RS'=Go" in label or "Φd1" in label for label in labels), labels
+    assert clearance.least > 0.215 + 0.3  # base rim never within 30 cm of the person
+
+
+def test_cli_run_writes_the_summary(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from hri_sim.cli import main
+
+    out = tmp_path / "s.json"
+    rc = main(["run", str(ROOT / "scenarios/paper_bl30.toml"), "--seed", "1", "--duration",
+               "15", "--summary", str(out)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "paper_bl30 seed 1" in text and "guarantee violations 0" in text
+    d = json.loads(out.read_text())
+    assert d["seed"] == 1 and d["spec_steps"] == 1 and d["physics_steps"] == 7500
+    assert isinstance(d["guarantee_violations"], list) and isinstance(d["trace"], list)
+
+
+def test_cli_run_rejects_broken_input(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    from hri_sim.cli import main
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[worker]\nrate = 'fast'\n")
+    assert main(["run", str(bad)]) == 2
+    assert "bad.toml:2: [worker] rate" in capsys.readouterr().err
+    monkeypatch.setitem(sys.modules, "hri_sim.recorder", None)  # recorder not installed
+    rc = main(["run", str(ROOT / "scenarios/paper_bl30.toml"), "--duration", "1", "--rrd",
+               str(tmp_path / "x.rrd")])
+    assert rc == 2 and "--rrd needs hri_sim.recorder" in capsys.readouterr().err

@@ -353,20 +353,22 @@ def test_recording_does_not_change_the_episode(episode_recording) -> None:
     assert bare.deterministic() == recorded.deterministic()
 
 
-def test_episode_without_recorder_never_imports_rerun() -> None:
+def test_run_without_rrd_never_imports_rerun_nor_writes_a_recording(tmp_path: Path) -> None:
     pytest.importorskip("hri_sim.episode")
+    pytest.importorskip("hri_sim.cmd_run")
     root = Path(__file__).resolve().parents[1]
     script = (
         "import sys\n"
-        "from hri_sim import episode, scenario\n"
-        f"sc = scenario.load({str(root / 'scenarios' / 'paper_bl30.toml')!r})\n"
-        "episode.run_episode(sc, seed=0, duration=10.0)\n"
-        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rerun'))\n"
+        "from hri_sim import cli\n"
+        f"code = cli.main(['run', {str(root / 'scenarios' / 'paper_bl30.toml')!r}, "
+        "'--duration', '10', '--summary', 'summary.json'])\n"
+        "print(code, sorted(m for m in sys.modules if m.split('.')[0] == 'rerun'))\n"
     )
     out = subprocess.run([sys.executable, "-c", script], check=False, capture_output=True,
-                         text=True, timeout=300, cwd=root)
+                         text=True, timeout=300, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip().splitlines()[-1] == "[]"
+    assert out.stdout.strip().splitlines()[-1] == "0 []"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.json"]
 
 
 def test_default_blueprint_is_stored_in_the_file(tmp_path: Path) -> None:

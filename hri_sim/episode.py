@@ -125,6 +125,7 @@ class EpisodeSummary:
         assumption_violations: Monitor records of broken assumptions.
         fallback_steps: Steps chosen by the fallback after an assumption violation.
         worker_away_seconds: Time the worker was away.
+        backlog_bounds_percent: The guarantee's bounds (BL > lower, BL <= upper), percent.
         trace: Every spec step (``SpecStepRecord.to_dict()``).
     """
 
@@ -146,6 +147,7 @@ class EpisodeSummary:
     assumption_violations: tuple[dict[str, Any], ...] = ()
     fallback_steps: int = 0
     worker_away_seconds: float = 0.0
+    backlog_bounds_percent: tuple[float, float] = (0.0, 100.0)
     trace: tuple[dict[str, Any], ...] = field(default=(), repr=False)
 
     def to_dict(self, *, trace: bool = True) -> dict[str, Any]:
@@ -561,6 +563,8 @@ class Episode:
                                         if v.kind == "assumption"),
             fallback_steps=sum(1 for r in self.records if r.mode == "fallback"),
             worker_away_seconds=self.worker_away,
+            backlog_bounds_percent=(100.0 * self.params.bl_min_exclusive / self.params.levels,
+                                    100.0 * self.params.bl_max / self.params.levels),
             trace=tuple(r.to_dict() for r in self.records),
         )
 

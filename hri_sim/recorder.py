@@ -29,7 +29,6 @@ ITEMS = "world/items"  # deliverables and completed work
 STATIONS = "world/stations"  # the spec's positions 0..N as labelled floor markers
 LASER = f"{ROBOT}/laser_scan"  # laser hits, world frame
 HEAD_CAMERA = "camera/head"
-PLOTS = "plots"
 BACKLOG = "plots/backlog"  # backlog in percent
 BACKLOG_LOWER = "plots/backlog/lower_bound"
 BACKLOG_UPPER = "plots/backlog/upper_bound"
@@ -182,10 +181,9 @@ def _group_of(root_name: str) -> str:
 
 
 def _name(model: Any, kind: str, i: int) -> str:
-    import mujoco  # the model's own enum; recorder never touches MjData
-
-    obj = {"geom": mujoco.mjtObj.mjOBJ_GEOM, "body": mujoco.mjtObj.mjOBJ_BODY}[kind]
-    return mujoco.mj_id2name(model, obj, i) or (f"{kind}{i}" if i else "world")
+    """Name of body or geom i through the model's named accessors (no ``mujoco`` import)."""
+    named = model.body(i) if kind == "body" else model.geom(i)
+    return named.name or (f"{kind}{i}" if i or kind == "geom" else "world")
 
 
 def _floats(a: Iterable[float]) -> tuple[float, ...]:
@@ -213,13 +211,69 @@ def _rgba8(rgba: Sequence[float]) -> list[int]:
     return [int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba]
 
 
+def _boxes(group: Sequence[GeomShape]) -> Any:
+    return rr.Boxes3D(half_sizes=[list(s.size) for s in group], centers=_centers(group),
+                      **_looks(group))
+
+
+def _planes(group: Sequence[GeomShape]) -> Any:
+    half = [[s.size[0] or _PLANE_HALF_EXTENT, s.size[1] or _PLANE_HALF_EXTENT, _PLANE_THICKNESS]
+            for s in group]
+    return rr.Boxes3D(half_sizes=half, centers=_centers(group), **_looks(group))
+
+
+def _spheres(group: Sequence[GeomShape]) -> Any:
+    return rr.Ellipsoids3D(half_sizes=[[s.size[0]] * 3 for s in group], centers=_centers(group),
+                           **_looks(group))
+
+
+def _ellipsoids(group: Sequence[GeomShape]) -> Any:
+    return rr.Ellipsoids3D(half_sizes=[list(s.size) for s in group], centers=_centers(group),
+                           **_looks(group))
+
+
+def _cylinders(group: Sequence[GeomShape]) -> Any:
+    return rr.Cylinders3D(lengths=[2 * s.size[1] for s in group],
+                          radii=[s.size[0] for s in group], centers=_centers(group),
+                          **_looks(group))
+
+
+def _capsules(group: Sequence[GeomShape]) -> Any:
+    # Rerun's capsule runs from its origin along +z; MuJoCo's is centred: start at -half length.
+    starts = [list(np.array(s.pos) + _rotate(s.quat, np.array([0.0, 0.0, -s.size[1]])))
+              for s in group]
+    return rr.Capsules3D(lengths=[2 * s.size[1] for s in group], radii=[s.size[0] for s in group],
+                         translations=starts, **_looks(group))
+
+
+def _centers(group: Sequence[GeomShape]) -> list[list[float]]:
+    return [list(s.pos) for s in group]
+
+
+def _looks(group: Sequence[GeomShape]) -> dict[str, Any]:
+    """Per-instance rotations (body frame) and colours of a batch of shapes, drawn solid."""
+    return {"quaternions": [rr.Quaternion(xyzw=_xyzw(np.array(s.quat))) for s in group],
+            "colors": [_rgba8(s.rgba) for s in group], "fill_mode": "solid"}
+
+
+_PRIMITIVES = {"box": ("boxes", _boxes), "plane": ("planes", _planes),
+               "sphere": ("spheres", _spheres), "ellipsoid": ("ellipsoids", _ellipsoids),
+               "cylinder": ("cylinders", _cylinders), "capsule": ("capsules", _capsules)}
+
+
+def _mesh(s: GeomShape) -> Any:
+    verts = np.asarray(s.pos) + np.asarray(s.vertices, dtype=float) @ _matrix(s.quat).T
+    return rr.Mesh3D(vertex_positions=verts.astype(np.float32), triangle_indices=s.faces,
+                     albedo_factor=_rgba8(s.rgba))
+
+
 def geometry_archetypes(shapes: Sequence[GeomShape]) -> dict[str, Any]:
     """Groups one body's shapes into Rerun archetypes, keyed by child entity name.
 
     Primitive shapes of one kind become one batched archetype (``boxes``, ``capsules``, ...)
     with per-instance centres and rotations in the body frame; meshes are one ``Mesh3D``
-    each. Capsules are shifted by half their length because Rerun's start at the origin and
-    run along +z, whereas MuJoCo's are centred.
+    each (``mesh_<geom>``). Capsules are shifted by half their length because Rerun's start
+    at the origin and run along +z, whereas MuJoCo's are centred.
 
     Args:
         shapes: Shapes attached to one body.
@@ -227,49 +281,14 @@ def geometry_archetypes(shapes: Sequence[GeomShape]) -> dict[str, Any]:
     Returns:
         Child entity name -> archetype, to be logged static below the body's path.
     """
-    by_kind: dict[str, list[GeomShape]] = {}
-    for s in shapes:
-        by_kind.setdefault(s.kind, []).append(s)
     out: dict[str, Any] = {}
-    for kind, group in by_kind.items():
-        quats = [rr.Quaternion(xyzw=_xyzw(np.array(s.quat))) for s in group]
-        colors = [_rgba8(s.rgba) for s in group]
-        centers = [list(s.pos) for s in group]
-        if kind == "box":
-            out["boxes"] = rr.Boxes3D(half_sizes=[list(s.size) for s in group], centers=centers,
-                                      quaternions=quats, colors=colors, fill_mode="solid")
-        elif kind == "plane":
-            half = [[s.size[0] or _PLANE_HALF_EXTENT, s.size[1] or _PLANE_HALF_EXTENT,
-                     _PLANE_THICKNESS] for s in group]
-            out["planes"] = rr.Boxes3D(half_sizes=half, centers=centers, quaternions=quats,
-                                       colors=colors, fill_mode="solid")
-        elif kind == "sphere":
-            out["spheres"] = rr.Ellipsoids3D(half_sizes=[[s.size[0]] * 3 for s in group],
-                                             centers=centers, quaternions=quats, colors=colors,
-                                             fill_mode="solid")
-        elif kind == "ellipsoid":
-            out["ellipsoids"] = rr.Ellipsoids3D(half_sizes=[list(s.size) for s in group],
-                                                centers=centers, quaternions=quats,
-                                                colors=colors, fill_mode="solid")
-        elif kind == "cylinder":
-            out["cylinders"] = rr.Cylinders3D(lengths=[2 * s.size[1] for s in group],
-                                              radii=[s.size[0] for s in group], centers=centers,
-                                              quaternions=quats, colors=colors,
-                                              fill_mode="solid")
-        elif kind == "capsule":
-            starts = [list(np.array(s.pos) + _rotate(s.quat, np.array([0.0, 0.0, -s.size[1]])))
-                      for s in group]
-            out["capsules"] = rr.Capsules3D(lengths=[2 * s.size[1] for s in group],
-                                            radii=[s.size[0] for s in group], translations=starts,
-                                            quaternions=quats, colors=colors, fill_mode="solid")
-        elif kind == "mesh":
-            for s in group:
-                if s.vertices is None or s.faces is None:
-                    continue
-                verts = np.asarray(s.pos) + s.vertices.astype(float) @ _matrix(s.quat).T
-                out[f"mesh_{rr.escape_entity_path_part(s.name)}"] = rr.Mesh3D(
-                    vertex_positions=verts.astype(np.float32), triangle_indices=s.faces,
-                    albedo_factor=_rgba8(s.rgba))
+    for kind, (child, build) in _PRIMITIVES.items():
+        group = [s for s in shapes if s.kind == kind]
+        if group:
+            out[child] = build(group)
+    for s in shapes:
+        if s.kind == "mesh" and s.vertices is not None and s.faces is not None:
+            out[f"mesh_{rr.escape_entity_path_part(s.name)}"] = _mesh(s)
     return out
 
 

@@ -385,3 +385,18 @@ def test_default_blueprint_is_stored_in_the_file(tmp_path: Path) -> None:
     assert sorted(zip(origins, kinds, strict=True)) == [
         ("/events", "TextLog"), ("/plots/backlog", "TimeSeries"), ("/plots/state", "TimeSeries"),
         ("/plots/wrist_force", "TimeSeries"), ("/world", "3D")]
+
+
+def test_geometry_in_body_frames_composes_to_mujocos_world_poses() -> None:
+    world_mod = pytest.importorskip("hri_sim.world")
+    world = world_mod.World()
+    m, d = world.model, world.data
+    mujoco.mj_forward(m, d)
+    names = {m.geom(g).name or f"geom{g}": g for g in range(m.ngeom)}
+    for s in R.model_geometry(m):
+        g = names[s.name]
+        b = int(m.geom_bodyid[g])
+        body_rot = R._matrix(d.xquat[b])
+        assert np.allclose(d.xpos[b] + body_rot @ np.array(s.pos), d.geom_xpos[g], atol=1e-9)
+        assert np.allclose(body_rot @ R._matrix(s.quat), d.geom_xmat[g].reshape(3, 3),
+                           atol=1e-9)

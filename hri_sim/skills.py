@@ -12,6 +12,15 @@ along the corridor; it turns to -x to place completed work on the inventory coun
 to work at the desk. The arm reaches forward horizontally (``arm_flex = -pi/2``); a hand target
 is servoed in Cartesian space with the lift (height) and the omnidirectional base (x, y), which
 is how the HSR itself reaches shelves.
+
+Items move in physics: the completed work is grasped from the worker's palm with the world's
+grasp weld (activated only when the hand touches the item or is within 6 cm of it), carried,
+lowered onto the counter until the wrist force/torque sensor shows contact, and released there
+(it then rests on the counter by contact). The deliverables travel in the satchel on the rear
+of the base, out of the arm's reach, so at the desk the robot turns its back to her and she
+takes one (the world's ``hold`` weld) and lays it in her in-box. Two kinds of off-stage
+bookkeeping are teleports and say so: the Inventory restocks the satchel after each drop-off,
+and completed work appears in the worker's hand when the robot comes for it.
 """
 
 from __future__ import annotations

@@ -72,6 +72,16 @@ def test_examples_explicit_strategy_verifies(name: str) -> None:
         assert res.ok, res.reason
 
 
+@pytest.mark.slow
+def test_basic_evasion_strategy_verifies() -> None:
+    """The hard Slugs example (solve ~1 min, ~250k nodes, ~3.6M transitions; minutes here)."""
+    need_shared()
+    spec = parse_file(EXAMPLES / "EvasionOnGrid" / "basicEvasion.structuredslugs")
+    machine = explicit(synthesize(spec))
+    res = verify(spec, machine.to_json())
+    assert res.ok, res.reason
+
+
 def test_examples_present() -> None:
     need_shared()
     assert len(_realizable_examples()) >= 15

@@ -421,8 +421,9 @@ class Recorder:
                  flush_seconds: float = 1.0, camera_size: tuple[int, int] = (160, 120)) -> None:
         if pose_hz <= 0:
             raise ValueError(f"pose_hz must be > 0, got {pose_hz}")
-        if camera_hz < 0 or laser_hz < 0:
-            raise ValueError("camera_hz and laser_hz must be >= 0")
+        if camera_hz < 0 or laser_hz < 0 or flush_seconds < 0:
+            raise ValueError(f"camera_hz, laser_hz and flush_seconds must be >= 0, got "
+                             f"{camera_hz}, {laser_hz}, {flush_seconds}")
         if levels <= 0 or not 0 <= bl_min < bl_max <= levels:
             raise ValueError(f"need 0 <= bl_min < bl_max <= levels, got bl_min={bl_min}, "
                              f"bl_max={bl_max}, levels={levels}")
@@ -497,16 +498,19 @@ class Recorder:
     def on_spec_step(self, record: Any) -> None:
         """Logs one spec step: backlog, every spec variable, and the decision as an event.
 
+        Args:
+            record: A ``hri_sim.episode.SpecStepRecord`` (or a mapping with its fields):
+                ``step``, ``time`` (s), ``inputs``, ``outputs``, and optionally
+                ``backlog_percent`` (else BL / levels), ``action``, ``mode``.
+
         Monitor findings are not taken from ``record.violations``: the loop reports each one
         as an ``on_event("monitor", ...)`` with its level, and logging both would double them.
         """
         fields = _as_dict(record)
-        step = int(_first(fields, ("step", "spec_step", "k", "index"), self._step + 1))
-        t = float(_first(fields, ("time", "sim_time", "t"), self._t))
-        inputs = dict(_as_dict(_first(fields, ("inputs", "env"), {})))
-        outputs = dict(_as_dict(_first(fields, ("outputs", "sys"), {})))
+        step, t = int(fields["step"]), float(fields["time"])
+        inputs, outputs = dict(fields.get("inputs", {})), dict(fields.get("outputs", {}))
         self._t, self._step = max(self._t, t), step
-        bl_percent = _first(fields, ("backlog_percent", "bl_percent"), None)
+        bl_percent = fields.get("backlog_percent")
         if bl_percent is None and "BL" in inputs:
             bl_percent = 100.0 * float(inputs["BL"]) / self._levels
         if bl_percent is not None:
@@ -533,10 +537,13 @@ class Recorder:
         self.rows["events"] += 1
 
     def on_end(self, summary: Any) -> None:
-        """Logs the closing summary event and closes the file (writes the footer)."""
+        """Logs the closing summary event and closes the file (writes the footer).
+
+        Args:
+            summary: A ``hri_sim.episode.EpisodeSummary`` (or a mapping with its fields).
+        """
         fields = _as_dict(summary)
-        t = float(_first(fields, ("sim_seconds", "time"), self._t))
-        self._t = max(self._t, t)
+        self._t = max(self._t, float(fields.get("sim_seconds", self._t)))
         keys = ("spec_steps", "deliveries", "dropoffs", "backlog_min_percent",
                 "backlog_max_percent")
         parts = {k: fields[k] for k in keys if k in fields}
@@ -696,26 +703,12 @@ def _close_stream(rec: rr.RecordingStream) -> None:
 
 
 def _as_dict(obj: Any) -> dict[str, Any]:
-    if obj is None:
-        return {}
+    """Fields of a record: a mapping, a dataclass, or any object's public attributes."""
     if isinstance(obj, Mapping):
         return dict(obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
-    if hasattr(obj, "_asdict"):
-        return dict(obj._asdict())
-    if isinstance(obj, list | tuple) and all(isinstance(p, list | tuple) and len(p) == 2
-                                             for p in obj):
-        return {str(k): v for k, v in obj}
-    return {k: v for k, v in vars(obj).items() if not k.startswith("_")} if hasattr(
-        obj, "__dict__") else {}
-
-
-def _first(fields: Mapping[str, Any], keys: Sequence[str], default: Any) -> Any:
-    for k in keys:
-        if k in fields and fields[k] is not None:
-            return fields[k]
-    return default
+    return {k: v for k, v in vars(obj).items() if not k.startswith("_")}
 
 
 def _fmt(values: Mapping[str, Any]) -> str:

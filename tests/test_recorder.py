@@ -400,3 +400,32 @@ def test_geometry_in_body_frames_composes_to_mujocos_world_poses() -> None:
         assert np.allclose(d.xpos[b] + body_rot @ np.array(s.pos), d.geom_xpos[g], atol=1e-9)
         assert np.allclose(body_rot @ R._matrix(s.quat), d.geom_xmat[g].reshape(3, 3),
                            atol=1e-9)
+
+
+def _event_levels(path: Path) -> list[tuple[str, str]]:
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in rr.chunk.RrdReader(path).stream():
+            if chunk.entity_path == "/events":
+                b = chunk.to_record_batch()
+                out += [(t[0], lv[0]) for t, lv in zip(b.column("TextLog:text").to_pylist(),
+                                                       b.column("TextLog:level").to_pylist(),
+                                                       strict=True)]
+    return out
+
+
+def test_guarantee_violations_of_the_naive_controller_are_errors(tmp_path: Path) -> None:
+    episode = pytest.importorskip("hri_sim.episode")
+    scenario = pytest.importorskip("hri_sim.scenario")
+    src = Path(__file__).resolve().parents[1] / "scenarios" / "paper_bl87.toml"
+    if not src.exists():
+        pytest.skip("scenarios/paper_bl87.toml is missing")
+    path = tmp_path / "naive.rrd"
+    summary = episode.run_episode(scenario.load(src), seed=0, duration=60.0, controller="naive",
+                                  observers=[R.Recorder(path)])
+    assert summary.guarantee_violations  # BL_init 86.7 % and a delivery: over the bound
+    events = _event_levels(path)
+    errors = [t for t, lv in events if lv == "ERROR" and t.startswith("[monitor]")]
+    assert len(errors) == len(summary.guarantee_violations)
+    assert events[-1][1] == "ERROR" and events[-1][0].startswith("[episode_end]")

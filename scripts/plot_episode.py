@@ -16,9 +16,9 @@ samples the worker's presence at 10 Hz. A summary JSON (``hri-sim run --summary`
 since it holds the per-step ``trace``: records with ``time`` (s), ``inputs`` (RS, BL, O1..,
 HF, tries, ...), optionally ``outputs`` (Go), ``backlog_percent`` and ``worker_present``;
 without ``worker_present`` a break is taken to be the ``paused`` seconds at the end of the
-step that waited for the worker (exact to within one action). The bounds are drawn only when
-the JSON has ``backlog_bounds_percent`` (the recording always has them). Needs matplotlib
-(``pip install hri-cell[plot]``).
+step that waited for the worker (exact to within one action). The bounds are drawn when the
+JSON has ``backlog_bounds_percent`` (the loop's summary does; the recording always has them).
+Needs matplotlib (``pip install hri-cell[plot]``).
 """
 
 from __future__ import annotations

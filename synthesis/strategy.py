@@ -147,9 +147,9 @@ class Transducer:
         self.y_order_now = self.outputs.min_order(primed=False)
         self.preferences = tuple(g.expr_to_bdd(p) for p in preferences)
         zp = g.prime(solution.winning)
-        self._t1 = tuple(g.sys_trans & goal & zp for goal in g.sys_prog)
+        self._zp = zp
         self._not_a = tuple(~a for a in g.env_prog)
-        self._cache: dict[tuple[int, int, int], BDD] = {}
+        self._primed: dict[tuple[int, int, int], BDD] = {}
 
     # ------------------------------------------------------------------ ranks
 
@@ -177,21 +177,20 @@ class Transducer:
                 return i
         return -1
 
-    def _t2(self, j: int, r: int) -> BDD:
-        key = (2, j, r)
-        if key not in self._cache:
-            g = self.game
-            self._cache[key] = (g.sys_trans & g.prime(self.solution.y_layers[j][r - 1])
-                                if r > 0 else self.bdd.false)
-        return self._cache[key]
+    def _below(self, j: int, r: int) -> BDD:
+        """Y_{r-1}' for goal j (FALSE for r = 0), primed and cached."""
+        key = (j, r, -1)
+        if key not in self._primed:
+            self._primed[key] = (self.game.prime(self.solution.y_layers[j][r - 1])
+                                 if r > 0 else self.bdd.false)
+        return self._primed[key]
 
-    def _t3(self, j: int, r: int, i: int) -> BDD:
-        key = (3 + i, j, r)
-        if key not in self._cache:
-            g = self.game
-            x = self.solution.x_layers[j][r][i]
-            self._cache[key] = g.sys_trans & self._not_a[i] & g.prime(x)
-        return self._cache[key]
+    def _stay(self, j: int, r: int, i: int) -> BDD:
+        """X_{j,r,i}', primed and cached."""
+        key = (j, r, i)
+        if key not in self._primed:
+            self._primed[key] = self.game.prime(self.solution.x_layers[j][r][i])
+        return self._primed[key]
 
     # ------------------------------------------------------------------ choice
 
@@ -257,10 +256,11 @@ class Transducer:
             return None
         i = self.persist_index(j, r, s_bits)
         fix = dict(s_bits) if x_bits is None else {**s_bits, **x_bits}
-        let = self.bdd.let
-        s1 = let(fix, self._t1[j])
-        s2 = let(fix, self._t2(j, r))
-        s3 = let(fix, self._t3(j, r, i)) if i >= 0 else self.bdd.false
+        let, g = self.bdd.let, self.game
+        rs = let(fix, g.sys_trans)  # restricting the parts is cheaper than their conjunction
+        s1 = rs & let(fix, g.sys_prog[j]) & self._zp
+        s2 = rs & self._below(j, r)
+        s3 = rs & let(fix, self._not_a[i]) & self._stay(j, r, i) if i >= 0 else self.bdd.false
         return s1, s2, s3, fix
 
     def _least(self, u: BDD) -> dict[str, bool]:

@@ -72,6 +72,12 @@ def test_bl30_first_dropoff_fails_and_is_retried_in_physics() -> None:
     assert start[0] > 4.0 and end[0] < -0.4 and abs(end[2] - 0.79) < 0.02
     kinds = {k for k, _, _ in tape.events}
     assert {"delivery", "pickup", "dropoff", "action"} <= kinds
+    # Time sync: every step lasts at least t_d; moving steps at most 2 t_d, a try at most 35 s.
+    for prev, rec in zip(tape.records, tape.records[1:], strict=False):
+        assert rec.duration >= 10.0 - 1e-6
+        limit = 35.0 if "dropoff try" in prev.action else (2 * 10.0 if prev.outputs["Go"] != 3
+                                                           else 120.0)
+        assert rec.duration <= limit + 1e-6, (prev.action, rec.duration)
     assert tape.calls[0] == "start" and tape.calls[-1] == "end"
     assert len(tape.records) == s.spec_steps + 1
     assert s.backlog_min_percent > 0 and s.backlog_max_percent <= 100 * 26 / 30 + 1e-9

@@ -544,6 +544,9 @@ class Recorder:
         """
         fields = _as_dict(summary)
         self._t = max(self._t, float(fields.get("sim_seconds", self._t)))
+        if "scenario" in fields:  # the viewer's name for the recording
+            self._rec.send_recording_name(f"{fields['scenario']} seed {fields.get('seed')} "
+                                          f"({fields.get('controller')})")
         keys = ("spec_steps", "deliveries", "dropoffs", "backlog_min_percent",
                 "backlog_max_percent")
         parts = {k: fields[k] for k in keys if k in fields}

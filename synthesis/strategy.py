@@ -257,10 +257,16 @@ class Transducer:
         i = self.persist_index(j, r, s_bits)
         fix = dict(s_bits) if x_bits is None else {**s_bits, **x_bits}
         let, g = self.bdd.let, self.game
-        rs = let(fix, g.sys_trans)  # restricting the parts is cheaper than their conjunction
-        s1 = rs & let(fix, g.sys_prog[j]) & self._zp
-        s2 = rs & self._below(j, r)
-        s3 = rs & let(fix, self._not_a[i]) & self._stay(j, r, i) if i >= 0 else self.bdd.false
+        # Restricting the parts is cheaper than restricting their conjunction; the primed
+        # layer sets depend on x' only, so they need restricting only for a concrete x'.
+        def nxt(u: BDD) -> BDD:
+            return u if x_bits is None else let(x_bits, u)
+
+        rs = let(fix, g.sys_trans)
+        s1 = rs & let(fix, g.sys_prog[j]) & nxt(self._zp)
+        s2 = rs & nxt(self._below(j, r))
+        s3 = (rs & let(fix, self._not_a[i]) & nxt(self._stay(j, r, i)) if i >= 0
+              else self.bdd.false)
         return s1, s2, s3, fix
 
     def _least(self, u: BDD) -> dict[str, bool]:

@@ -36,8 +36,8 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key
-from synthesis.spec import Spec, Variable, variables_of
+from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key, compile_expr
+from synthesis.spec import BinOp, Expr, Not, Spec, Variable, variables_of
 
 __all__ = [
     "AbstractEpisode",
@@ -153,7 +153,9 @@ class ExplicitController:
         self.input_names = tuple(machine.spec.input_names)
         self.output_names = tuple(machine.spec.output_names)
         self._tables: dict[int, dict[StateTuple, int]] = {}
-        self._initial = {self._key(machine.states[n]): n for n in machine.initial}
+        self._initial: dict[StateTuple, int] = {}
+        for n in machine.initial:  # the first node per input: the controller's own choice
+            self._initial.setdefault(self._key(machine.states[n]), n)
 
     def _key(self, valuation: Mapping[str, Any]) -> StateTuple:
         return tuple(valuation[n] for n in self.input_names)
@@ -207,7 +209,11 @@ def synthesized_controller(spec: Spec, preferences: Sequence[Any] = ()
         strategy = synthesize(spec, preferences=preferences)
     except Unrealizable as e:
         raise ValueError(str(e)) from None
-    return ExplicitController(explicit(strategy)), strategy.transducer.solution
+    try:  # one initial node per ENV_INIT input: the one Strategy.initial picks
+        machine = explicit(strategy, all_initial=False)
+    except TypeError:  # an explicit() without the option starts from those choices anyway
+        machine = explicit(strategy)
+    return ExplicitController(machine), strategy.transducer.solution
 
 
 def as_pure(controller: Any) -> PureController:
@@ -329,17 +335,21 @@ class _Enumerator:
         self.values = [tuple(v.values()) for v in self.order]
         self.names = [v.name for v in self.order]
         self.out_index = [self.names.index(v.name) for v in self.variables]
+        self._plans: dict[int | None, tuple[_Check | None, list[_Check | None]]] = {}
 
-    def _plan(self, negate: int | None) -> tuple[list[_Check], list[list[_Check]]]:
-        before: list[_Check] = []
-        at: list[list[_Check]] = [[] for _ in self.order]
-        for i, c in enumerate(self.clauses):
-            fn = c.check
-            if i == negate:
-                fn = _negated(fn)
-            chk = _Check(i, fn)
-            (before if self.depth_of[i] < 0 else at[self.depth_of[i]]).append(chk)
-        return before, at
+    def _plan(self, negate: int | None) -> tuple[_Check | None, list[_Check | None]]:
+        """One compiled conjunction per depth (clause `negate` required false), cached."""
+        plan = self._plans.get(negate)
+        if plan is None:
+            groups: list[list[Expr]] = [[] for _ in range(len(self.order) + 1)]
+            for i, c in enumerate(self.clauses):
+                e = c.clause.expr
+                groups[self.depth_of[i] + 1].append(Not(e) if i == negate else e)
+            fns = [_Check(d, compile_expr(_and_all(g))) if g else None for d, g in
+                   enumerate(groups)]
+            plan = (fns[0], fns[1:])
+            self._plans[negate] = plan
+        return plan
 
     def solutions(self, fixed: Mapping[str, Any], negate: int | None = None
                   ) -> list[StateTuple]:
@@ -353,20 +363,23 @@ class _Enumerator:
         before, at = self._plan(negate)
         assign: dict[str, Any] = {}
         cur, nxt = (fixed, assign) if self.primed else (assign, fixed)
-        if any(not chk.fn(cur, nxt) for chk in before):
+        if before is not None and not before.fn(cur, nxt):
             return []
         out: list[StateTuple] = []
         depth_count = len(self.order)
+        names, values, out_index = self.names, self.values, self.out_index
 
         def rec(d: int) -> None:
-            if d == depth_count:
-                row = tuple(assign[n] for n in self.names)
-                out.append(tuple(row[k] for k in self.out_index))
-                return
-            name, checks = self.names[d], at[d]
-            for value in self.values[d]:
+            name, check = names[d], at[d]
+            last = d + 1 == depth_count
+            for value in values[d]:
                 assign[name] = value
-                if all(chk.fn(cur, nxt) for chk in checks):
+                if check is not None and not check.fn(cur, nxt):
+                    continue
+                if last:
+                    row = [assign[n] for n in names]
+                    out.append(tuple(row[k] for k in out_index))
+                else:
                     rec(d + 1)
             del assign[name]
 
@@ -377,9 +390,11 @@ class _Enumerator:
         return out
 
 
-def _negated(fn: Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
-             ) -> Callable[[Mapping[str, Any], Mapping[str, Any]], bool]:
-    return lambda c, n: not fn(c, n)
+def _and_all(exprs: Sequence[Expr]) -> Expr:
+    out = exprs[0]
+    for e in exprs[1:]:
+        out = BinOp("&", out, e)
+    return out
 
 
 # --------------------------------------------------------------------------- the game
@@ -435,6 +450,9 @@ class AbstractGame:
         self._initial: list[tuple[int, tuple[int, ...], str]] | None = None
         self.sys_keys = tuple(
             clause_key(c.violation({}, {}, 0, 0.0, False)) for c in self.monitor.sys_safety)
+        self.env_keys = tuple(
+            clause_key(c.violation({}, {}, 0, 0.0, False)) for c in self.monitor.env_safety)
+        self._fault_edges: dict[tuple[int, int, int], TransitionInfo] = {}
         self.excluded_initial = 0
 
     def __getstate__(self) -> dict[str, Any]:
@@ -582,6 +600,8 @@ class AbstractEpisode:
         track_min: Minimum of the tracked variable (BL) over the episode (None if untracked).
         track_max: Its maximum.
         excluded_initial: ENV_INIT inputs the controller refused (not sampled).
+        guarantee_after_assumption: Guarantee violations that came after an assumption
+            violation in the episode (the controller's proof no longer covered them).
     """
 
     seed: int
@@ -596,6 +616,7 @@ class AbstractEpisode:
     track_min: int | None
     track_max: int | None
     excluded_initial: int = 0
+    guarantee_after_assumption: int = 0
 
     def first_guarantee_violation(self) -> Violation | None:
         """The first guarantee violation, if any."""
@@ -613,12 +634,14 @@ class _Tally:
     records: list[Violation] = field(default_factory=list)
     kept: dict[str, int] = field(default_factory=lambda: {"guarantee": 0, "assumption": 0})
     broken: bool = False
+    excused: int = 0
 
     def add(self, v: Violation) -> None:
         key = clause_key(v)
         self.by_clause[key] = self.by_clause.get(key, 0) + 1
         if v.kind == "guarantee":
             self.guarantee += 1
+            self.excused += v.after_assumption_violation
         else:
             self.assumption += 1
         if self.kept[v.kind] < _MAX_RECORDS:
@@ -632,11 +655,24 @@ class _Tally:
             for i in failed:
                 self.by_clause[keys[i]] = self.by_clause.get(keys[i], 0) + 1
             self.guarantee += len(failed)
+            self.excused += len(failed) if self.broken else 0
             return
         mon = game.monitor
         cur, nxt = game.state(game.nodes[a].sid), game.state(game.nodes[b].sid)
         for i in failed:
             self.add(mon.sys_safety[i].violation(cur, nxt, step, float(step), self.broken))
+
+    def env_failure(self, clause: int, sid: int, inputs: StateTuple, step: int) -> None:
+        """Records the (only) assumption an injected input breaks."""
+        game = self.game
+        if self.kept["assumption"] >= _MAX_RECORDS:
+            key = game.env_keys[clause]
+            self.by_clause[key] = self.by_clause.get(key, 0) + 1
+            self.assumption += 1
+            return
+        cur = game.state(sid)
+        nxt = {**cur, **dict(zip(game.names, inputs, strict=False))}
+        self.add(game.monitor.env_safety[clause].violation(cur, nxt, step, float(step), False))
 
     def overdue(self, a: int, b: int, step: int) -> None:
         mon = self.game.monitor
@@ -657,17 +693,18 @@ def _fault_step(game: AbstractGame, nid: int, targets: tuple[int, ...], pick: fl
         return None
     start = int(pick * len(targets))
     for k in range(len(targets)):
-        moves = game.fault_inputs(node.sid, targets[(start + k) % len(targets)])
+        clause = targets[(start + k) % len(targets)]
+        moves = game.fault_inputs(node.sid, clause)
         if not moves:
             continue
-        inputs = moves[int(pick_move * len(moves))]
-        cur = game.state(node.sid)
-        nxt_inputs = {**cur, **dict(zip(game.names, inputs, strict=False))}
-        for i in game.monitor.check_transition(cur, nxt_inputs).env_failed:
-            tally.add(game.monitor.env_safety[i].violation(cur, nxt_inputs, step, float(step),
-                                                           False))
+        choice = int(pick_move * len(moves))
+        tally.env_failure(clause, node.sid, moves[choice], step)
         tally.broken = True
-        _, info = game._successor(nid, inputs)
+        key = (nid, clause, choice)
+        info = game._fault_edges.get(key)
+        if info is None:
+            _, info = game._successor(nid, moves[choice])
+            game._fault_edges[key] = info
         return info
     return None
 
@@ -764,7 +801,8 @@ def run_abstract_episode(spec_or_game: Spec | AbstractGame, strategy: Any = None
         assumption_violations=tally.assumption,
         by_clause=tuple(sorted(tally.by_clause.items())), records=tuple(tally.records),
         goal_hits=hits, max_goal_gap=gap, track_min=lo if tracked else None,
-        track_max=hi if tracked else None, excluded_initial=game.excluded_initial)
+        track_max=hi if tracked else None, excluded_initial=game.excluded_initial,
+        guarantee_after_assumption=tally.excused)
 
 
 _GAMES: dict[tuple[int, int], tuple[Spec, Any, AbstractGame]] = {}

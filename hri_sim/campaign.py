@@ -97,6 +97,8 @@ class EpisodeResult:
         backlog_max_percent: Highest backlog seen, percent (None when unknown).
         max_goal_gap: Longest run of steps without the goal (abstract mode; None otherwise).
         scenario: The scenario path the episode came from.
+        guarantee_after_assumption: Guarantee violations that followed an assumption
+            violation in the same episode (outside the controller's proof).
     """
 
     index: int
@@ -115,6 +117,7 @@ class EpisodeResult:
     backlog_max_percent: float | None = None
     max_goal_gap: int | None = None
     scenario: str = ""
+    guarantee_after_assumption: int = 0
 
     def first(self, kind: str = "guarantee") -> dict[str, Any] | None:
         """The first violation record of a kind, if any."""
@@ -321,7 +324,7 @@ def _abstract_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episo
         records=tuple(_scale_time(v.to_dict(), ctx.t_d) for v in ep.records),
         deliveries=ep.goal_hits, backlog_min_percent=_percent(ep.track_min, ctx.levels),
         backlog_max_percent=_percent(ep.track_max, ctx.levels), max_goal_gap=ep.max_goal_gap,
-        scenario=task.scenario)
+        scenario=task.scenario, guarantee_after_assumption=ep.guarantee_after_assumption)
 
 
 def _scale_time(record: dict[str, Any], t_d: float) -> dict[str, Any]:
@@ -359,7 +362,8 @@ def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episod
         assumption_violations=len(a), by_clause=tuple(sorted(counts.items())),
         records=tuple(g[:10] + a[:10]), deliveries=int(getattr(s, "deliveries", 0)),
         backlog_min_percent=getattr(s, "backlog_min_percent", None),
-        backlog_max_percent=getattr(s, "backlog_max_percent", None), scenario=task.scenario)
+        backlog_max_percent=getattr(s, "backlog_max_percent", None), scenario=task.scenario,
+        guarantee_after_assumption=sum(1 for r in g if r.get("after_assumption_violation")))
 
 
 def run_chunk(tasks: Sequence[EpisodeTask]) -> list[EpisodeResult]:
@@ -381,6 +385,8 @@ class CampaignSummary:
         wall_seconds: Wall time of the whole campaign, s.
         episodes_per_second: ``episodes / wall_seconds``.
         guarantee_violations: Total over all episodes.
+        guarantee_violations_after_assumption: How many of them followed an assumption
+            violation in their episode (the controller's proof did not cover them).
         assumption_violations: Total over all episodes.
         episodes_with_guarantee_violation: Episodes with at least one.
         episodes_with_assumption_violation: Episodes with at least one.
@@ -407,6 +413,7 @@ class CampaignSummary:
     wall_seconds: float
     episodes_per_second: float
     guarantee_violations: int
+    guarantee_violations_after_assumption: int
     assumption_violations: int
     episodes_with_guarantee_violation: int
     episodes_with_assumption_violation: int
@@ -460,6 +467,7 @@ def summarize(results: Sequence[EpisodeResult], *, scenario: str, seed: int, wor
         seed=seed, episodes=len(results), workers=workers, wall_seconds=wall_seconds,
         episodes_per_second=len(results) / wall_seconds if wall_seconds > 0 else 0.0,
         guarantee_violations=sum(r.guarantee_violations for r in results),
+        guarantee_violations_after_assumption=sum(r.guarantee_after_assumption for r in results),
         assumption_violations=sum(r.assumption_violations for r in results),
         episodes_with_guarantee_violation=len(failing),
         episodes_with_assumption_violation=sum(1 for r in results if r.assumption_violations),
@@ -625,7 +633,9 @@ def format_table(summary: CampaignSummary) -> str:
         f"  {s.wall_seconds:.2f} s wall, {s.episodes_per_second:.1f} episodes/s, "
         f"{s.spec_steps} spec steps, {s.sim_seconds / 3600.0:.1f} simulated hours",
         f"  guarantee violations: {s.guarantee_violations} in "
-        f"{s.episodes_with_guarantee_violation} episode(s); assumption violations: "
+        f"{s.episodes_with_guarantee_violation} episode(s) "
+        f"({s.guarantee_violations_after_assumption} after an assumption violation); "
+        f"assumption violations: "
         f"{s.assumption_violations} in {s.episodes_with_assumption_violation} episode(s)",
     ]
     if s.by_formula:

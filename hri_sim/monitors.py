@@ -56,7 +56,7 @@ CheckFn = Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
 _BOOL_PY = {"&": "and", "|": "or"}
 _CMP_PY = {"=": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 _PREC = {"<->": 1, "->": 2, "|": 3, "^": 3, "&": 4}
-_MAX_SOURCE = 200_000
+_MAX_SOURCE = 1_000_000
 
 
 # --------------------------------------------------------------------------- formatting
@@ -113,15 +113,13 @@ class _SourceBuilder:
         self.shared = _shared_nodes(e)
         self.hoisted: dict[int, str] = {}
         self.lines: list[str] = []
-        self.size = 0
 
     def build(self, n: Expr) -> str:
         k = id(n)
         if k in self.hoisted:
             return self.hoisted[k]
         text = self._node(n)
-        self.size += len(text)
-        if self.size > _MAX_SOURCE:
+        if len(text) > _MAX_SOURCE:
             raise RecursionError("formula too large for source generation")
         if k in self.shared and not isinstance(n, Var | BoolConst | IntConst):
             name = f"_t{len(self.hoisted)}"
@@ -133,7 +131,7 @@ class _SourceBuilder:
     def _chain(self, n: BinOp) -> list[Expr]:
         """Flattens a left/right-nested chain of one associative operator (`&` or `|`)."""
         out: list[Expr] = []
-        stack: list[Expr] = [n]
+        stack: list[Expr] = [n.right, n.left]
         while stack:
             m = stack.pop()
             if isinstance(m, BinOp) and m.op == n.op and id(m) not in self.shared:

@@ -68,7 +68,8 @@ def test_compiled_clauses_agree_with_evaluate_on_random_states(spec):
 def test_compile_handles_shared_dags_and_long_chains():
     x, y = Var("x"), Var("y", primed=True)
     shared = Compare("<=", Add(x, IntConst(1)), y)
-    dag = BinOp("<->", BinOp("^", shared, Not(shared)), BinOp("&", shared, shared))
+    both = BinOp("&", shared, Var("b"))
+    dag = BinOp("<->", BinOp("^", shared, Not(shared)), BinOp("|", both, BinOp("&", both, both)))
     chain = BoolConst(True)
     for k in range(3000):
         chain = BinOp("&", chain, Compare("!=", x, IntConst(-1 - k)))
@@ -81,6 +82,16 @@ def test_compile_handles_shared_dags_and_long_chains():
         assert bool(compile_expr(dag)(cur, nxt)) == bool(evaluate(dag, cur, nxt))
         assert bool(compile_expr(deep)(cur, nxt)) == bool(evaluate(deep, cur, nxt))
         assert bool(compile_expr(chain)(cur, nxt)) == (not -3000 <= xv <= -1)
+
+
+def test_work_game_clauses_compile_to_generated_code(spec):
+    m = Monitor(spec)
+    for c in (*m.env_init, *m.sys_init, *m.env_safety, *m.sys_safety, *m.sys_prog):
+        assert c.check.__code__.co_filename == "<monitor>", c.clause.label
+    from hri_sim.abstract import _and_all
+
+    whole = compile_expr(_and_all([c.expr for c in spec.env_safety]))
+    assert whole.__code__.co_filename == "<monitor>"
 
 
 def test_format_expr_round_trips_precedence():

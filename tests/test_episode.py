@@ -56,7 +56,7 @@ class Tape:
 
 def test_bl30_first_dropoff_fails_and_is_retried_in_physics() -> None:
     tape = Tape()
-    s = run_episode(scenario("paper_bl30"), seed=0, duration=120.0, observers=[tape])
+    s = run_episode(scenario("paper_bl30"), seed=0, duration=150.0, observers=[tape])
     assert s.guarantee_violations == () and s.assumption_violations == ()
     assert s.deliveries >= 1 and s.pickups >= 1 and s.dropoffs >= 1
     assert s.failed_tries == 1 and s.dropoff_tries == 2

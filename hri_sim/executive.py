@@ -325,6 +325,7 @@ class Executive:
                 if not self._tasks:
                     return
                 self._current = self._tasks[0].make()
+                self.emit("skill", f"{self._tasks[0].name} started", "debug")
             status: Status = self._current.tick(dt)
             if status != SUCCEEDED:
                 return
@@ -332,6 +333,9 @@ class Executive:
             assert self.result is not None
             task.on_success(self.result)
             self.emit("skill", f"{task.name} done", "debug")
+            if task.name.startswith("dropoff_try"):
+                self.emit("dropoff", f"try {self.result.try_number} succeeded: the wrist "
+                          "force shows contact with the counter", "info")
             self._current = None
 
     def _finish(self) -> bool:

@@ -7,7 +7,7 @@ Cases: the paper game (``../shared/reference/work_delivery_n3.structuredslugs``)
 ``BL = k`` for k in 9..26 with ``--each``, and Slugs' ``two_customer_waiter.txt`` (Slugs needs
 11-17 s here for 6,824 states). For each: solve time, explicit extraction time (best of
 ``--repeat``), nodes, transitions, verification time; for the paper game also the latency of
-``move()`` over a long random walk of the explicit machine (mean, p99).
+``move()`` over a long random walk of the explicit machine (mean, p99; wall clock and CPU).
 """
 
 from __future__ import annotations
@@ -43,6 +43,8 @@ class Row:
     verified: bool
     move_mean_us: float | None = None
     move_p99_us: float | None = None
+    move_cpu_mean_us: float | None = None
+    move_cpu_p99_us: float | None = None
 
 
 def _with_bl(spec: Spec, k: int) -> Spec:
@@ -51,22 +53,31 @@ def _with_bl(spec: Spec, k: int) -> Spec:
     return spec.replace(env_init=(clause, *spec.env_init[1:]))
 
 
-def _latency(spec: Spec, solution: object, steps: int, seed: int) -> tuple[float, float]:
+def _latency(spec: Spec, solution: object, steps: int, seed: int
+             ) -> tuple[float, float, float, float]:
+    """move() latency over a random walk: wall mean, wall p99, CPU mean, CPU p99 (us).
+
+    CPU time (``time.thread_time``) excludes the time the process is preempted, which on a
+    shared, overloaded machine dominates the wall-clock tail.
+    """
     strat = strategy_of(solution)  # type: ignore[arg-type]
     machine = explicit(strat)
     rng = np.random.default_rng(seed)
     names = spec.input_names
     node = machine.initial[int(rng.integers(len(machine.initial)))]
     strat.initial({n: machine.states[node][n] for n in names})
-    times = np.empty(steps)
+    wall = np.empty(steps)
+    cpu = np.empty(steps)
     for k in range(steps):
         succ = machine.succ[node]
         node = succ[int(rng.integers(len(succ)))]
         x = {n: machine.states[node][n] for n in names}
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         strat.move(x)
-        times[k] = time.perf_counter() - t
-    return float(times.mean() * 1e6), float(np.percentile(times, 99) * 1e6)
+        cpu[k] = time.thread_time() - c
+        wall[k] = time.perf_counter() - t
+    return tuple(float(v * 1e6) for v in (wall.mean(), np.percentile(wall, 99), cpu.mean(),
+                                          np.percentile(cpu, 99)))  # type: ignore[return-value]
 
 
 def bench(case: str, spec: Spec, repeat: int, steps: int) -> Row:
@@ -85,12 +96,11 @@ def bench(case: str, spec: Spec, repeat: int, steps: int) -> Row:
     t = time.perf_counter()
     res = verify(spec, machine.to_json())
     verify_s = time.perf_counter() - t
-    mean = p99 = None
+    lat: tuple[float | None, ...] = (None,) * 4
     if steps:
-        mean, p99 = _latency(spec, solution, steps, seed=1)
+        lat = tuple(round(v, 1) for v in _latency(spec, solution, steps, seed=1))
     return Row(case, round(solve_s, 4), round(best, 4), len(machine), machine.n_edges,
-               len(machine.initial), round(verify_s, 4), res.ok,
-               None if mean is None else round(mean, 1), None if p99 is None else round(p99, 1))
+               len(machine.initial), round(verify_s, 4), res.ok, *lat)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -122,10 +132,12 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps(asdict(r)))
         return 0
     head = f"{'case':22} {'solve s':>8} {'extract s':>9} {'nodes':>6} {'trans':>7} " \
-           f"{'init':>5} {'verify s':>8} ok  move mean/p99 us"
+           f"{'init':>5} {'verify s':>8} ok  move us: wall mean/p99, cpu mean/p99"
     print(head)
     for r in rows:
-        lat = "" if r.move_mean_us is None else f"{r.move_mean_us:.0f} / {r.move_p99_us:.0f}"
+        lat = "" if r.move_mean_us is None else (
+            f"{r.move_mean_us:.0f} / {r.move_p99_us:.0f}, "
+            f"{r.move_cpu_mean_us:.0f} / {r.move_cpu_p99_us:.0f}")
         print(f"{r.case:22} {r.solve_s:8.3f} {r.extract_s:9.3f} {r.nodes:6d} {r.transitions:7d} "
               f"{r.initial:5d} {r.verify_s:8.3f} {'yes' if r.verified else 'NO':3} {lat}")
     print("reference: Slugs' BL=26 strategy has 1,460 nodes; Slugs needs 11-17 s for "

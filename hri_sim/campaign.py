@@ -99,6 +99,7 @@ class EpisodeResult:
         scenario: The scenario path the episode came from.
         guarantee_after_assumption: Guarantee violations that followed an assumption
             violation in the same episode (outside the controller's proof).
+        duration: The duration asked for (None: the scenario's), for replay commands.
     """
 
     index: int
@@ -118,6 +119,7 @@ class EpisodeResult:
     max_goal_gap: int | None = None
     scenario: str = ""
     guarantee_after_assumption: int = 0
+    duration: float | None = None
 
     def first(self, kind: str = "guarantee") -> dict[str, Any] | None:
         """The first violation record of a kind, if any."""
@@ -136,12 +138,13 @@ def derive_seeds(seed: int, n: int) -> list[int]:
 
 
 def replay_command(scenario: str, seed: int, controller: str = "synthesized",
-                   abstract: bool = False) -> str:
-    """The command that replays one episode."""
+                   abstract: bool = False, duration: float | None = None) -> str:
+    """The command that replays one episode (same scenario, seed, controller and duration)."""
     ctl = "" if controller == "synthesized" else f" --controller {controller}"
+    dur = "" if duration is None else f" --duration {duration:g}"
     if abstract:
-        return f"hri-sim campaign {scenario} --abstract --episode-seed {seed}{ctl}"
-    return f"hri-sim run {scenario} --seed {seed}{ctl}"
+        return f"hri-sim campaign {scenario} --abstract --episode-seed {seed}{ctl}{dur}"
+    return f"hri-sim run {scenario} --seed {seed}{ctl}{dur}"
 
 
 # --------------------------------------------------------------------------- per-process context
@@ -324,7 +327,8 @@ def _abstract_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episo
         records=tuple(_scale_time(v.to_dict(), ctx.t_d) for v in ep.records),
         deliveries=ep.goal_hits, backlog_min_percent=_percent(ep.track_min, ctx.levels),
         backlog_max_percent=_percent(ep.track_max, ctx.levels), max_goal_gap=ep.max_goal_gap,
-        scenario=task.scenario, guarantee_after_assumption=ep.guarantee_after_assumption)
+        scenario=task.scenario, guarantee_after_assumption=ep.guarantee_after_assumption,
+        duration=task.duration)
 
 
 def _scale_time(record: dict[str, Any], t_d: float) -> dict[str, Any]:
@@ -363,7 +367,8 @@ def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episod
         records=tuple(g[:10] + a[:10]), deliveries=int(getattr(s, "deliveries", 0)),
         backlog_min_percent=getattr(s, "backlog_min_percent", None),
         backlog_max_percent=getattr(s, "backlog_max_percent", None), scenario=task.scenario,
-        guarantee_after_assumption=sum(1 for r in g if r.get("after_assumption_violation")))
+        guarantee_after_assumption=sum(1 for r in g if r.get("after_assumption_violation")),
+        duration=task.duration)
 
 
 def run_chunk(tasks: Sequence[EpisodeTask]) -> list[EpisodeResult]:
@@ -489,7 +494,7 @@ def _failure_entry(r: EpisodeResult, scenario: str, abstract: bool) -> dict[str,
             "time": first.get("time"), "label": first.get("label"),
             "formula": first.get("formula"), "line": first.get("line"),
             "values": first.get("values"),
-            "replay": replay_command(scenario, r.seed, r.controller, abstract)}
+            "replay": replay_command(scenario, r.seed, r.controller, abstract, r.duration)}
 
 
 def _chunks(tasks: Sequence[EpisodeTask], size: int) -> list[list[EpisodeTask]]:

@@ -104,7 +104,7 @@ class EpisodeSettings:
 
     def replay(self, seed: int) -> str:
         """The replay command for one episode of these settings."""
-        return replay_command(self.scenario, seed, self.controller, self.abstract)
+        return replay_command(self.scenario, seed, self.controller, self.abstract, self.duration)
 
 
 _KEYS = {"n", "scenario", "abstract", "controller", "seed", "duration", "faults", "workers"}
@@ -164,10 +164,12 @@ def format_failure(result: EpisodeResult, scenario: str | None = None, *,
         f"  step {first.get('step')} (t = {first.get('time')} s): {first.get('label')} "
         f"[{where}]: {first.get('formula')}",
         f"  values: {vals}",
-        f"  replay: {replay_command(scenario, result.seed, result.controller, abstract)}",
+        f"  replay: "
+        f"{replay_command(scenario, result.seed, result.controller, abstract, result.duration)}",
     ]
     if abstract:
-        lines.append(f"  in physics: {replay_command(scenario, result.seed, result.controller)}")
+        physics = replay_command(scenario, result.seed, result.controller, False, result.duration)
+        lines.append(f"  in physics: {physics}")
     return "\n".join(lines)
 
 

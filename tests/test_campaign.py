@@ -145,6 +145,8 @@ def test_the_episode_call_is_pure_and_picklable():
 
 def test_replay_commands():
     assert replay_command("s.toml", 5) == "hri-sim run s.toml --seed 5"
+    assert replay_command("s.toml", 5, duration=120.0) == \
+        "hri-sim run s.toml --seed 5 --duration 120"
     assert replay_command("s.toml", 5, "naive") == "hri-sim run s.toml --seed 5 --controller naive"
     assert "--abstract --episode-seed 5" in replay_command("s.toml", 5, abstract=True)
 
@@ -187,8 +189,32 @@ def test_plugin_failure_names_seed_step_formula_and_replay(pytester):
     assert "replay: hri-sim campaign" in out and "in physics: hri-sim run" in out
 
 
+def test_the_hri_sim_command_runs_a_campaign(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "cli.json"
+    proc = subprocess.run([sys.executable, "-m", "hri_sim", "campaign", str(RANDOMIZED),
+                           "--abstract", "--episodes", "50", "--workers", "2", "--seed", "4",
+                           "--summary", str(out)], check=False, capture_output=True, text=True,
+                          cwd=ROOT,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(out.read_text())
+    assert d["episodes"] == 50 and d["workers"] == 2 and d["guarantee_violations"] == 0
+    assert "episodes/s" in proc.stdout
+
+
 @pytest.mark.skipif(not HAS_EPISODE, reason="hri_sim.episode (physics loop) not available yet")
-def test_physics_campaign_speeds_up_with_workers():
-    s, results = run_campaign(RANDOMIZED, 2, seed=0, workers=2, duration=60.0)
+def test_physics_campaign_replays_with_hri_sim_run():
+    from hri_sim.episode import run_episode
+    from hri_sim.scenario import load
+
+    s, results = run_campaign(RANDOMIZED, 2, seed=0, workers=2, duration=60.0,
+                              controller="naive")
     assert s.mode == "physics" and s.episodes == 2
     assert all(r.sim_seconds > 0 for r in results)
+    again = run_episode(load(RANDOMIZED), seed=results[1].seed, duration=60.0,
+                        controller="naive")
+    assert len(again.guarantee_violations) == results[1].guarantee_violations
+    assert again.deliveries == results[1].deliveries

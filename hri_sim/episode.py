@@ -21,7 +21,7 @@ Observers (the recorder is one; every callback is optional):
   initial state): ``step``, ``time``, ``inputs`` (dict), ``outputs`` (``{"Go": int}``),
   ``backlog_percent``, ``action`` (the plan of the step now starting), ``duration`` (of the step
   that just ended), ``violations`` (tuple of monitor records as dicts), ``mode``
-  (``"strategy"``, ``"naive"`` or ``"fallback"``).
+  (``"strategy"``, ``"naive"``, ``"fallback"`` or ``"agent"`` for dm_env agents).
 * ``on_event(kind, text, level)``: ``kind`` in ``action``, ``skill``, ``dropoff``, ``pickup``,
   ``delivery``, ``worker``, ``people``, ``executive``, ``monitor``, ``controller``; ``level`` in
   ``debug``, ``info``, ``warn``, ``error``.

@@ -195,7 +195,8 @@ def compile_spec(spec: Spec, *, reorder: bool = True, bdd: BDDManager | None = N
 
     Args:
         spec: The specification (not modified).
-        reorder: Enable CUDD dynamic variable reordering.
+        reorder: Enable CUDD dynamic variable reordering (for a new manager) and sift the
+            variable order once after compilation.
         bdd: A manager to declare the bits in (a new one when None); it must not yet have
             any of the spec's bit names.
 
@@ -215,7 +216,10 @@ def compile_spec(spec: Spec, *, reorder: bool = True, bdd: BDDManager | None = N
     env_prog = tuple(_clause(enc, spec, c, "env_prog") for c in spec.env_prog) or (enc.bdd.true,)
     sys_prog = tuple(_clause(enc, spec, c, "sys_prog") for c in spec.sys_prog) or (enc.bdd.true,)
     legal = enc.legal(spec.variables)
-    return Game(spec, enc, env_init, sys_init, env_trans, sys_trans, env_prog, sys_prog, legal)
+    game = Game(spec, enc, env_init, sys_init, env_trans, sys_trans, env_prog, sys_prog, legal)
+    if reorder:
+        enc.bdd.reorder()  # one sifting pass on the compiled game before any fixpoint work
+    return game
 
 
 def _where(spec: Spec, clause: Clause) -> str:

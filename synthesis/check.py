@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from synthesis.spec import (
+    SLUGS_HEADER,
     Add,
     BinOp,
     BoolConst,
@@ -509,13 +510,10 @@ def load_machine(spec: Spec, data: Mapping[str, Any]) -> Machine:
 
 
 def _describe(section: str, clause: Clause) -> str:
-    from synthesis.spec import SLUGS_HEADER
-
     return f"{SLUGS_HEADER[section]} {clause.describe()}"  # type: ignore[index]
 
 
-def _key(spec: Spec, s: Mapping[str, Value], names: Sequence[str]) -> tuple[Value, ...]:
-    del spec  # Unused.
+def _key(s: Mapping[str, Value], names: Sequence[str]) -> tuple[Value, ...]:
     return tuple(s[n] for n in names)
 
 
@@ -532,11 +530,11 @@ def _check_initial(spec: Spec, comp: _Compiled, m: Machine, robotics: bool) -> V
             c = comp.clauses["sys_init"][k]
             return VerifyResult(False, f"initial node {i} breaks {_describe('sys_init', c)}",
                                 i, c)
-        covered.add(_key(spec, s, names))
+        covered.add(_key(s, names))
     pool = spec.env_vars if not robotics else spec.variables
     cons = comp.clauses["env_init"] + (comp.clauses["sys_init"] if robotics else ())
     for val in Enumerator(pool, cons, primed=False).run({}):
-        if _key(spec, val, names) not in covered:
+        if _key(val, names) not in covered:
             shown = ", ".join(f"{n}={val[n]}" for n in names)
             what = "input" if not robotics else "initial state"
             return VerifyResult(False, f"no initial node for the {what} {shown}", None, None)
@@ -585,14 +583,14 @@ def _check_complete(
     enum = Enumerator(spec.env_vars, comp.clauses["env_safety"], primed=True)
     context = sorted(enum.context)
     cache: dict[tuple[Value, ...], list[State]] = {}
-    keys = [_key(spec, s, names) for s in m.states]
+    keys = [_key(s, names) for s in m.states]
     for i in nodes:
         have = {keys[t] for t in m.succ[i]}
         ctx = tuple(m.states[i][n] for n in context)
         if ctx not in cache:
             cache[ctx] = list(enum.run(m.states[i]))
         for val in cache[ctx]:
-            if _key(spec, val, names) not in have:
+            if _key(val, names) not in have:
                 shown = ", ".join(f"{n}'={val[n]}" for n in names)
                 return VerifyResult(False, f"node {i} has no successor for the legal input {shown}",
                                     i, None)

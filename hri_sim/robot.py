@@ -368,6 +368,9 @@ class Robot:
             vopt = mujoco.MjvOption()
             vopt.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = 0  # no ray lines in the image
             r.update_scene(self.data, camera=cam, scene_option=vopt)
+            # Software (CPU) rendering: shadows and reflections cost much and add nothing here.
+            r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+            r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
             return r.render().copy()
         finally:
             self.model.cam_fovy[cam] = saved

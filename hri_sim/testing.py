@@ -18,7 +18,8 @@ Marker keywords: ``n`` (episodes), ``scenario`` (path, relative to the rootdir o
 file), ``abstract`` (default True), ``controller`` (``"synthesized"``/``"naive"``), ``seed``
 (campaign seed, default 0), ``duration`` (simulated seconds), ``faults`` (abstract mode: force
 fault injection on/off), ``workers`` (batch fixture only, default 1). The environment variable
-``HRI_EPISODES`` overrides ``n`` for every marked test (campaign-sized runs). A failure names
+``HRI_EPISODES=N`` overrides ``n`` for every abstract marked test and raises physics ones to at
+least N/100 (``HRI_PHYSICS_EPISODES`` sets those directly), for campaign-sized runs. A failure names
 the seed, the step, the violated formula with its values, and the command that replays it.
 """
 
@@ -52,6 +53,7 @@ __all__ = [
 ]
 
 ENV_VAR = "HRI_EPISODES"
+PHYSICS_ENV_VAR = "HRI_PHYSICS_EPISODES"
 _MARKER_HELP = ("episodes(n=100, scenario=PATH, abstract=True, controller='synthesized', seed=0, "
                 "duration=None, faults=None, workers=1): randomized spec-violation episodes; "
                 "HRI_EPISODES=N overrides n (see hri_sim.testing)")
@@ -71,22 +73,37 @@ def physics_available() -> bool:
     return callable(getattr(episode, "run_episode", None))
 
 
-def episode_count(default: int) -> int:
-    """`default`, or the value of ``HRI_EPISODES`` when set.
-
-    Raises:
-        pytest.UsageError: ``HRI_EPISODES`` is not a positive integer.
-    """
-    raw = os.environ.get(ENV_VAR, "").strip()
+def _env_count(name: str) -> int | None:
+    raw = os.environ.get(name, "").strip()
     if not raw:
-        return default
+        return None
     try:
         n = int(raw)
     except ValueError:
         n = 0
     if n < 1:
-        raise pytest.UsageError(f"{ENV_VAR}={raw!r}: expected a positive number of episodes")
+        raise pytest.UsageError(f"{name}={raw!r}: expected a positive number of episodes")
     return n
+
+
+def episode_count(default: int, abstract: bool = True) -> int:
+    """The number of episodes for a marked test.
+
+    Abstract tests: ``HRI_EPISODES`` when set, else `default`. Physics tests:
+    ``HRI_PHYSICS_EPISODES`` when set; else, when ``HRI_EPISODES`` = N is set, the larger of
+    `default` and ceil(N / 100) (a physics episode costs about as much as a hundred thousand
+    abstract ones); else `default`.
+
+    Raises:
+        pytest.UsageError: A variable is set but not a positive integer.
+    """
+    n = _env_count(ENV_VAR)
+    if abstract:
+        return default if n is None else n
+    physics = _env_count(PHYSICS_ENV_VAR)
+    if physics is not None:
+        return physics
+    return default if n is None else max(default, -(-n // 100))
 
 
 @dataclass(frozen=True)
@@ -125,7 +142,7 @@ def _settings(node: Any, where: Path, rootdir: Path) -> EpisodeSettings:
     if "scenario" not in kw:
         raise pytest.UsageError(f"{node.nodeid}: @pytest.mark.episodes needs scenario=PATH")
     kw["scenario"] = _resolve(str(kw["scenario"]), where, rootdir)
-    kw["n"] = episode_count(int(kw.get("n", 100)))
+    kw["n"] = episode_count(int(kw.get("n", 100)), bool(kw.get("abstract", True)))
     return EpisodeSettings(**kw)
 
 

@@ -153,9 +153,13 @@ def test_replay_commands():
 
 def test_hri_episodes_overrides_the_count(monkeypatch):
     monkeypatch.delenv("HRI_EPISODES", raising=False)
-    assert episode_count(7) == 7
+    monkeypatch.delenv("HRI_PHYSICS_EPISODES", raising=False)
+    assert episode_count(7) == 7 and episode_count(2, abstract=False) == 2
     monkeypatch.setenv("HRI_EPISODES", "5000")
     assert episode_count(7) == 5000
+    assert episode_count(2, abstract=False) == 50
+    monkeypatch.setenv("HRI_PHYSICS_EPISODES", "6")
+    assert episode_count(2, abstract=False) == 6
     monkeypatch.setenv("HRI_EPISODES", "lots")
     with pytest.raises(pytest.UsageError, match="HRI_EPISODES"):
         episode_count(7)

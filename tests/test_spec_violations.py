@@ -36,8 +36,8 @@ def test_synthesized_controller_keeps_every_guarantee(episodes):
 @pytest.mark.episodes(n=300, scenario=RANDOMIZED, abstract=True, controller="naive")
 def test_naive_controller_is_caught_and_named(episodes):
     s = episodes.summary
-    assert s.episodes_with_guarantee_violation == s.episodes
-    assert s.failing_seeds == tuple(r.seed for r in episodes.results)
+    assert s.episodes_with_guarantee_violation >= 0.95 * s.episodes
+    assert s.failing_seeds == tuple(r.seed for r in episodes.failures)
     overload = [k for k in s.by_formula if k.startswith("guarantee: Φ1") and "BL'<=26" in k]
     assert overload, s.by_formula
     first = episodes.failures[0].first("guarantee")

@@ -442,6 +442,9 @@ def _check_value(v: Variable, x: Any, where: str) -> Value:
         raise StrategyFormatError(f"{where}: {v.name} must be Boolean, got {x!r}")
     if isinstance(x, bool) or not isinstance(x, int):
         raise StrategyFormatError(f"{where}: {v.name} must be an integer, got {x!r}")
+    top = v.lo + (1 << len(slugs_bit_names(v))) - 1
+    if not v.lo <= x <= top:  # not representable in Slugs' bits (beyond a range constraint)
+        raise StrategyFormatError(f"{where}: {v.name} = {x} has no encoding ({v.lo}...{top})")
     return x
 
 

@@ -385,6 +385,15 @@ def test_format_errors(doc: Any, message: str) -> None:
         verify(spec, doc)
 
 
+def test_values_without_encoding_are_rejected() -> None:
+    spec = parse_structured("[INPUT]\nn:0...2\n[OUTPUT]\nm:1...4\n")
+    node = lambda n, m: {"state": {"n": n, "m": m}, "trans": []}  # noqa: E731
+    assert load_machine(spec, {"nodes": {"0": node(3, 4)}}).states[0] == {"n": 3, "m": 4}
+    for n, m in ((4, 1), (0, 5), (-1, 1), (0, 0)):
+        with pytest.raises(check.StrategyFormatError, match="no encoding"):
+            load_machine(spec, {"nodes": {"0": node(n, m)}})
+
+
 def test_verify_file_unreadable(tmp_path: Path) -> None:
     spec = parse_structured(_TOGGLE)
     bad = tmp_path / "s.json"

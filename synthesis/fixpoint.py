@@ -23,8 +23,11 @@ Two exact accelerations (both keep the fixpoint's value and its iterates):
   pre-fixpoint above the new greatest fixpoint and the descending iteration reaches it.
 
 The iterates of the last pass are kept in :class:`Solution` for strategy extraction:
-``y_layers[j][r]`` is the r-th iterate of ``mu Y`` for goal j (increasing; the last one equals
-Z) and ``x_layers[j][r][i]`` the ``nu X`` fixpoint for assumption i in that iterate.
+``y_layers[j][r]`` is the r-th iterate of ``mu Y`` for goal j (strictly increasing; the last one
+equals Z; empty when Z is empty) and ``x_layers[j][r][i]`` the ``nu X`` fixpoint for
+assumption i in that iterate (``OR_i x_layers[j][r][i] == y_layers[j][r]``). Inside ``nu X``
+the first step from TRUE reuses ``exists y'. rho_s & !A_i`` and the last X' computed serves as
+the next Y', so priming happens once per X step.
 """
 
 from __future__ import annotations
@@ -136,13 +139,13 @@ def mu_y(game: Game, goal: BDD, z: BDD, warm: _Attractor | None = None) -> _Attr
         reach = to_goal if y == bdd.false else to_goal | sys_exists(y_primed)
         pairs = [nu_x(game, reach, a, _warm_start(warm, r, i), stays[i]) for i, a in assumptions]
         xs = tuple(x for x, _ in pairs)
-        y_new = _disjoin(bdd, xs)
+        y_new = _disjoin(xs)
         if y_new == y:
             return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs)
         layers.append(y_new)
         xs_per_layer.append(xs)
         y = y_new
-        y_primed = _disjoin(bdd, [xp for _, xp in pairs])
+        y_primed = _disjoin([xp for _, xp in pairs])
 
 
 def _warm_start(warm: _Attractor | None, r: int, i: int) -> BDD | None:
@@ -153,7 +156,7 @@ def _warm_start(warm: _Attractor | None, r: int, i: int) -> BDD | None:
     return warm.x_limit[i]
 
 
-def _disjoin(bdd: object, us: Sequence[BDD]) -> BDD:
+def _disjoin(us: Sequence[BDD]) -> BDD:
     out = us[0]
     for u in us[1:]:
         out = out | u

@@ -9,7 +9,8 @@ the monitors check the transition, and the executive starts the next action.
 
 Randomness: one ``numpy.random.Generator`` seeded with the episode seed; its children (``spawn``)
 drive, in this order, the episode's initial draws (initial backlog, worker rate), the obstacle
-people, the worker's breaks, the backlog noise and the drop-off failures. Same scenario and seed
+people (spawned again: one child per person, one for the people faults), the worker's breaks,
+the backlog noise and the drop-off failures. Same scenario and seed
 -> the same episode, bit for bit (only ``wall_seconds`` differs).
 
 Observers (the recorder is one; every callback is optional):
@@ -215,6 +216,7 @@ class _Person:
     cell: int
     xy: tuple[float, float]
     target: tuple[float, float]
+    rng: np.random.Generator
     phase: str = "parked"  # parked | entering | standing | leaving
     steps_left: int = 0
 
@@ -231,15 +233,15 @@ class _People:
     def __init__(self, scenario: Scenario, world: Any, rng: np.random.Generator,
                  emit: Any) -> None:
         layout = scenario.cell
-        self.world, self.rng, self.emit = world, rng, emit
+        self.world, self.emit = world, emit
         cells = layout.corridor_cells or ()
+        names = list(layout.people or ()) if cells else []
+        *own, self.rng = rng.spawn(len(names) + 1)  # one generator per person, one for faults
         self.people: list[_Person] = []
-        for k, name in enumerate(layout.people or ()):
-            if not cells:
-                break
+        for k, name in enumerate(names):
             home = tuple(layout.home_park_xy(name))
             cell = cells[k % len(cells)]
-            self.people.append(_Person(name, home, cell, home, home))  # type: ignore[arg-type]
+            self.people.append(_Person(name, home, cell, home, home, own[k]))  # type: ignore[arg-type]
         self.pending = [(c.time, c.cell) for c in scenario.people.crossings]
         self.rate = scenario.people.rate_per_step
         self.cells = cells
@@ -275,7 +277,8 @@ class _People:
                 wanted.append((cell, "scheduled"))
             keep.append((t, cell))
         for cell in self.cells:  # one draw per cell and step, whatever happens
-            if self.rate > 0 and self.rng.random() < self.rate:
+            rng = next((p.rng for p in self.people if p.cell == cell), None)
+            if self.rate > 0 and rng is not None and rng.random() < self.rate:
                 wanted.append((cell, "random"))
         started: set[int] = set()
         for cell, why in wanted:
@@ -284,7 +287,7 @@ class _People:
             p = self._free(cell)
             if p is None:
                 continue
-            steps = 2 if (self.long_block > 0 and self.rng.random() < self.long_block) else 1
+            steps = 2 if (self.long_block > 0 and p.rng.random() < self.long_block) else 1
             self._enter(p, steps, why + (", stays 2 steps: fault" if steps > 1 else ""))
             started.add(cell)
             if why == "scheduled":

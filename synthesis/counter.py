@@ -180,6 +180,8 @@ class PlayStep:
 
 @dataclass(frozen=True)
 class _Coder:
+    """Variable values <-> bit assignments (Slugs' encoding), optionally primed."""
+
     names: tuple[tuple[str, bool, int, tuple[str, ...]], ...]
 
     @staticmethod
@@ -224,6 +226,7 @@ class _EnvPlayer:
         self.n_assume = len(g.env_prog)
 
     def member(self, bits: Mapping[str, bool], u: BDD) -> bool:
+        """Whether the state (a full bit assignment) lies in `u`."""
         return self.bdd.let(bits, u) == self.bdd.true
 
     def layer(self, layers: Sequence[BDD], bits: Mapping[str, bool]) -> int:
@@ -240,6 +243,7 @@ class _EnvPlayer:
         return lo
 
     def lexmin(self, u: BDD, order: Sequence[str]) -> BDD:
+        """Keeps, for every valuation of the other bits, the lexicographically least `order`."""
         bdd = self.bdd
         for k, b in enumerate(order):
             vb = bdd.var(b)
@@ -248,6 +252,7 @@ class _EnvPlayer:
         return u
 
     def pick(self, u: BDD, bits: Sequence[str]) -> dict[str, bool]:
+        """One satisfying assignment of `bits` (u must not be FALSE)."""
         return dict(next(iter(self.bdd.pick_iter(u, care_vars=set(bits)))))
 
     def target(self, bits: Mapping[str, bool], i: int) -> BDD:
@@ -295,6 +300,7 @@ class _EnvPlayer:
         return out
 
     def next_memory(self, bits: Mapping[str, bool], nxt: Mapping[str, bool], i: int) -> int:
+        """The assumption counter after a step: i + 1 once A_i holds on it."""
         a = self.bdd.let({**bits, **nxt}, self.g.env_prog[i])
         return (i + 1) % self.n_assume if a == self.bdd.true else i
 

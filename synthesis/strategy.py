@@ -81,10 +81,12 @@ class _Coder:
 
     @staticmethod
     def of(game: Game, variables: Sequence[Variable]) -> _Coder:
+        """The coder for some of the game's variables."""
         enc = game.encoding
         return _Coder(tuple(variables), tuple(enc.bits[v.name] for v in variables))
 
     def encode(self, values: Mapping[str, Value], *, primed: bool = False) -> dict[str, bool]:
+        """Bit assignment of the variables' values (in range, already validated)."""
         out: dict[str, bool] = {}
         tick = "'" if primed else ""
         for v, names in zip(self.variables, self.bits, strict=True):
@@ -94,6 +96,7 @@ class _Coder:
         return out
 
     def decode(self, assignment: Mapping[str, bool], *, primed: bool = False) -> dict[str, Value]:
+        """Variable values of a bit assignment."""
         out: dict[str, Value] = {}
         tick = "'" if primed else ""
         for v, names in zip(self.variables, self.bits, strict=True):

@@ -389,6 +389,9 @@ class Strategy:
                 outputs: Mapping[str, Value] | None = None) -> dict[str, Value]:
         """Starts a play: picks winning initial outputs for the initial inputs.
 
+        The least winning outputs satisfying SYS_INIT are chosen (preferences apply to moves,
+        not to the initial choice). The goal counter starts at 0.
+
         Args:
             inputs: Initial input values (must satisfy ENV_INIT).
             outputs: Robotics semantics: the given initial outputs (checked against SYS_INIT

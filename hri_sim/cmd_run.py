@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -94,14 +95,23 @@ def run(args: argparse.Namespace) -> int:
                               controller=controller, observers=observers)
     except Unrealizable as e:
         return _fail(f"{scenario.source}: the scenario's game is unrealizable: {e}")
-    print(format_summary(summary))
+    _print(format_summary(summary))
     if args.rrd is not None:
-        print(f"  recording: {args.rrd}")
+        _print(f"  recording: {args.rrd}")
     if args.summary is not None:
         try:
             args.summary.parent.mkdir(parents=True, exist_ok=True)
             args.summary.write_text(json.dumps(summary.to_dict(), indent=1) + "\n")
         except OSError as e:
             return _fail(f"cannot write {args.summary}: {e}")
-        print(f"  summary: {args.summary}")
+        _print(f"  summary: {args.summary}")
     return 0
+
+
+def _print(text: str) -> None:
+    """Prints to stdout; a closed pipe (``hri-sim run ... | head``) is not an error."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())

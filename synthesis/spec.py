@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Literal, Union
+from typing import Literal
 
 __all__ = [
     "Add",
@@ -162,7 +162,7 @@ class Add:
     right: Expr
 
 
-Expr = Union[BoolConst, IntConst, Var, Not, BinOp, Compare, Add]
+Expr = BoolConst | IntConst | Var | Not | BinOp | Compare | Add
 
 
 # --------------------------------------------------------------------------- sections

@@ -106,13 +106,6 @@ class Kit:
         """Number of BDD nodes reachable from `u`."""
         return int(u.dag_size)
 
-    def node_count(self) -> int:
-        """Number of live nodes in the manager (0 if the backend does not tell)."""
-        try:
-            return int(len(self.manager))  # type: ignore[arg-type]
-        except TypeError:
-            return 0
-
 
 def kit_for(manager: BDDManager) -> Kit:
     """Returns the primitives for `manager`'s backend."""

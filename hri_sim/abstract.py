@@ -37,7 +37,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key, compile_expr
-from synthesis.spec import BinOp, Expr, Not, Spec, Variable, variables_of
+from synthesis.spec import BinOp, Expr, Not, Spec, Variable
 
 __all__ = [
     "AbstractEpisode",
@@ -826,11 +826,3 @@ def iter_legal_inputs(game: AbstractGame, state: Mapping[str, Any]) -> Iterator[
     values = tuple(state[n] for n in game.names)
     for inputs in game.legal_inputs(game.state_id(values)):
         yield dict(zip(game.names[: len(inputs)], inputs, strict=True))
-
-
-def reads_primed_inputs(spec: Spec) -> set[str]:
-    """Names of the inputs that ENV_TRANS reads primed (diagnostics)."""
-    out: set[str] = set()
-    for c in spec.env_safety:
-        out |= {n for n, p in variables_of(c.expr) if p}
-    return out & set(spec.input_names)

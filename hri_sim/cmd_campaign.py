@@ -6,6 +6,10 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hri_sim.campaign import EpisodeResult
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,13 +38,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
-def _print_episode(result: object) -> None:
+def _print_episode(result: EpisodeResult) -> None:
     """Details of one replayed episode: every violation record kept."""
-    records = getattr(result, "records", ())
-    print(f"episode seed {result.seed}: {result.steps} steps, end: {result.end}, "  # type: ignore[attr-defined]
-          f"{result.guarantee_violations} guarantee / "  # type: ignore[attr-defined]
-          f"{result.assumption_violations} assumption violations")  # type: ignore[attr-defined]
-    for r in records:
+    print(f"episode seed {result.seed}: {result.steps} steps, end: {result.end}, "
+          f"{result.guarantee_violations} guarantee / "
+          f"{result.assumption_violations} assumption violations")
+    for r in result.records:
         vals = ", ".join(f"{k}={v}" for k, v in r.get("values", {}).items())
         tag = " (after an assumption violation)" if r.get("after_assumption_violation") else ""
         print(f"  step {r['step']} t={r['time']:g}s {r['kind']} {r['label']}: "

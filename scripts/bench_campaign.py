@@ -78,11 +78,13 @@ def main() -> int:
                          duration=a.physics_duration)
             rows.append({"mode": "physics", "controller": "synthesized", "workers": workers, **r})
     print(f"{'mode':9} {'controller':12} {'workers':>7} {'episodes':>8} {'wall s':>8} "
-          f"{'episodes/s':>11} {'guar.viol':>9}")
+          f"{'episodes/s':>11} {'with setup s':>12} {'guar.viol':>9}")
     for r in rows:
         print(f"{r['mode']:9} {r['controller']:12} {r['workers']:>7} {r['episodes']:>8} "
               f"{r['wall_seconds']:>8.2f} {r['episodes_per_second']:>11.1f} "
-              f"{r['guarantee_violations']:>9}")
+              f"{r['process_seconds']:>12.2f} {r['guarantee_violations']:>9}")
+    print("(wall s: the campaign itself; with setup s: plus loading the scenario and "
+          "synthesizing the strategy)")
     phys = [r for r in rows if r["mode"] == "physics"]
     result: dict = {"rows": rows, "abstract_steps": a.steps}
     if len(phys) == 2:

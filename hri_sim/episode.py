@@ -407,7 +407,7 @@ class Episode:
         self.failed = 0
         self.worker_away = 0.0
         self._worker_present = True
-        self._last_boundary = 0.0
+        self._put_down: list[str] = []
         self._pending_inputs: dict[str, int | bool] | None = None
         self._pending_result: Any = None
 
@@ -523,9 +523,7 @@ class Episode:
         present = self._worker_should_be_present(t)
         if present != self._worker_present:
             self._worker_present = present
-            self.world.set_person_present(self.scenario.cell.worker, present)
-            self._emit("worker", "the worker leaves for a break" if not present
-                       else "the worker is back at her desk", "info")
+            self._worker_leaves_or_returns(present)
         if not present:
             self.worker_away += dt
         self.people.tick(dt)
@@ -541,6 +539,22 @@ class Episode:
                 f = getattr(o, "on_physics", None)
                 if f is not None:
                     f(self.world, self.world.time)
+
+    def _worker_leaves_or_returns(self, present: bool) -> None:
+        """The worker leaves (putting her completed work down) or returns (picking it up)."""
+        world, worker = self.world, self.scenario.cell.worker
+        if not present:
+            self._put_down = [n for n in self.scenario.cell.work_items
+                              if "hold" in world.item_welds(n)]
+            world.set_person_present(worker, False)
+            self._emit("worker", "the worker leaves for a break", "info")
+            return
+        world.set_person_present(worker, True)
+        for name in self._put_down:
+            if world.holding() != name and not world.item_welds(name):
+                world.place_item_in_worker_hand(name)
+        self._put_down = []
+        self._emit("worker", "the worker is back at her desk", "info")
 
     def deliver(self) -> None:
         """The backlog refill when a deliverable is handed over (called by the skill hook)."""

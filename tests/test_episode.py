@@ -121,6 +121,19 @@ def test_faults_are_reported_as_assumption_violations() -> None:
     assert s.spec_steps >= 3  # the run goes on after the violation (fallback)
 
 
+def test_break_during_the_pickup_waits_and_resumes() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
+               "breaks = [{ start = 39.0, duration = 60.0 }]\n", "break_at_pickup.toml")
+    tape = Tape()
+    s = run_episode(sc, seed=0, duration=125.0, observers=[tape])
+    assert s.guarantee_violations == () and s.assumption_violations == ()
+    assert s.pickups == 1 and s.worker_away_seconds == pytest.approx(60.0, abs=0.2)
+    paused = [r for r in tape.records if r.paused > 50.0]
+    assert len(paused) == 1 and "take completed work" in tape.records[paused[0].step - 1].action
+    texts = [t for k, t, _ in tape.events if k == "worker"]
+    assert "worker absent: waiting" in texts and "worker present: resuming" in texts
+
+
 def test_unknown_controller() -> None:
     with pytest.raises(ValueError, match="controller"):
         run_episode(scenario("paper_bl30"), seed=0, duration=1.0, controller="clever")

@@ -75,3 +75,13 @@ def test_short_physics_episodes_keep_every_guarantee(episode):
                       controller="naive")
 def test_naive_controller_in_physics_is_caught(episode):
     assert episode.guarantee_violations > 0
+
+
+@physics
+@pytest.mark.slow
+@pytest.mark.episodes(n=6, scenario=RANDOMIZED, abstract=False, duration=600.0, workers=2)
+def test_physics_campaign_of_ten_minute_episodes(episodes):
+    episodes.assert_no_guarantee_violations()
+    s = episodes.summary
+    assert s.episodes == len(episodes.results) >= 6
+    assert s.deliveries >= s.episodes and s.backlog_max_percent <= 26 / 30 * 100 + 1e-9

@@ -261,8 +261,7 @@ class Executive:
             tasks.append(_Task("release", s.release_on_counter, _mark("released")))
         if plan.take_work:
             tasks.append(_Task("take_work", s.take_work, _mark("picked_up")))
-        if plan.try_number:
-            miss = self._scripted_miss(plan.try_number)
+        miss = self._scripted_miss(plan.try_number) if plan.try_number else False
         if plan.retry:
             tasks.append(_Task(f"dropoff_try_{plan.retry}",
                                lambda: s.place_on_counter(miss), _dropoff_ok))

@@ -3,8 +3,9 @@
 Integers ``v:lo...hi`` are stored as the unsigned number ``v - lo`` in
 ``n = ceil(log2(hi - lo + 1))`` bits, little-endian, named as Slugs' structured-format compiler
 names them (``v@0.lo.hi``, ``v@1``, ``v@2``, ...; a Boolean keeps its own name); the primed copy
-of bit ``b`` is ``b'``. The BDD order interleaves every bit with its primed copy (inputs first,
-then outputs, in declaration order) and each pair is kept together under dynamic reordering.
+of bit ``b`` is ``b'``. The initial BDD order interleaves every bit with its primed copy (inputs
+first, then outputs, in declaration order); dynamic reordering may then move every bit freely
+(tying each pair together made basicEvasion about 30 % slower).
 
 Integer terms compile to a :class:`Term`: a little-endian vector of bit BDDs plus an integer
 offset, whose value is ``unsigned(bits) + offset``. Addition is a ripple-carry adder that keeps
@@ -112,9 +113,6 @@ class Encoding:
             raise SpecError(f"BDD manager already has variable {clash[0]!r}")
         for name in order:
             self.bdd.declare(name)
-        if self.kit.backend == "cudd":
-            for b in (*self.input_bits, *self.output_bits):
-                self.bdd.group({b: 2})  # type: ignore[attr-defined]
 
     @property
     def unprimed_bits(self) -> tuple[str, ...]:

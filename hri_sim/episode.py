@@ -170,19 +170,28 @@ class EpisodeSummary:
 
 
 @functools.lru_cache(maxsize=16)
-def _solved(params: WorkCellParams) -> Any:
-    """The synthesized strategy for a game (solved once per parameters in this process)."""
-    from synthesis.strategy import synthesize
+def _solved(params: WorkCellParams, strategy: str = "default") -> Any:
+    """The synthesized strategy for a game (solved once per parameters in this process).
 
-    return synthesize(generate(params))
+    ``"default"`` is ``synthesis.strategy.synthesize(task_spec.generate(params))``; the other
+    names add the move preferences of ``hri_sim.motion`` (still winning strategies).
+    """
+    if strategy == "default":
+        from synthesis.strategy import synthesize
+
+        return synthesize(generate(params))
+    from hri_sim.motion import synthesize_for
+
+    return synthesize_for(generate(params), strategy, params)
 
 
-def controller_for(params: WorkCellParams, kind: str) -> Any:
+def controller_for(params: WorkCellParams, kind: str, strategy: str = "default") -> Any:
     """A fresh controller (own memory) for the game.
 
     Args:
         params: The game.
         kind: ``"synthesized"`` or ``"naive"``.
+        strategy: Preference set of the synthesized strategy (``hri_sim.motion.STRATEGIES``).
 
     Raises:
         ValueError: Unknown kind.
@@ -190,7 +199,7 @@ def controller_for(params: WorkCellParams, kind: str) -> Any:
     if kind == "synthesized":
         from synthesis.strategy import Strategy
 
-        return Strategy(_solved(params).transducer)
+        return Strategy(_solved(params, strategy).transducer)
     if kind == "naive":
         from hri_sim.naive import NaiveController
 
@@ -603,7 +612,8 @@ class _Driver:
     def __init__(self, episode: Episode, kind: str) -> None:
         self.episode = episode
         self.kind = kind
-        self.controller = controller_for(episode.params, kind)
+        self.controller = controller_for(episode.params, kind,
+                                         episode.scenario.episode.strategy)
         self.mode = "strategy" if kind == "synthesized" else "naive"
         self.broken = False
 

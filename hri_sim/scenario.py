@@ -28,7 +28,9 @@ from_mapping`); the other tables are defined here.
     cell: Φd1 broken), ``double_failure_prob`` (the second drop-off try fails as well: Φd4
     broken), ``worker_speedup`` (the worker works this many times faster than assumed: Φd6/Φd7).
 ``[episode]``
-    ``duration`` (seconds), ``seed`` (int), ``controller`` (``"synthesized"`` or ``"naive"``).
+    ``duration`` (seconds), ``seed`` (int), ``controller`` (``"synthesized"`` or ``"naive"``),
+    ``strategy`` (the synthesized strategy's move preferences, one of
+    ``hri_sim.motion.STRATEGIES``, e.g. ``"default"`` or ``"motion-aware"``).
 """
 
 from __future__ import annotations
@@ -339,11 +341,13 @@ class EpisodeConfig:
         duration: Simulated seconds.
         seed: Seed of the episode's generator.
         controller: ``"synthesized"`` or ``"naive"``.
+        strategy: Preferences among the winning moves of the synthesized strategy.
     """
 
     duration: float = 600.0
     seed: int = 0
     controller: str = "synthesized"
+    strategy: str = "default"
 
 
 @dataclass(frozen=True)
@@ -459,11 +463,14 @@ def _faults(c: _Checker) -> FaultsConfig:
 
 
 def _episode(c: _Checker) -> EpisodeConfig:
-    c.check_keys(("duration", "seed", "controller"))
+    from hri_sim.motion import STRATEGIES
+
+    c.check_keys(("duration", "seed", "controller", "strategy"))
     return EpisodeConfig(
         duration=c.number("duration", 600.0, 0.0, 7 * 24 * 3600.0),
         seed=c.integer("seed", 0, 0),
         controller=c.string("controller", "synthesized", CONTROLLERS),
+        strategy=c.string("strategy", "default", tuple(STRATEGIES)),
     )
 
 

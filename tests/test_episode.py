@@ -134,6 +134,13 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
     assert "worker absent: waiting" in texts and "worker present: resuming" in texts
 
 
+def test_strategy_with_motion_preferences_runs_in_physics() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 60.0\n[episode]\nstrategy = 'motion-aware'\n",
+               "motion.toml")
+    s = run_episode(sc, seed=0, duration=60.0)
+    assert s.spec_steps >= 5 and s.guarantee_violations == () and s.assumption_violations == ()
+
+
 def test_unknown_controller() -> None:
     with pytest.raises(ValueError, match="controller"):
         run_episode(scenario("paper_bl30"), seed=0, duration=1.0, controller="clever")

@@ -83,6 +83,15 @@ def test_bad_scenarios_raise_clear_errors(text: str, fragments: list[str]) -> No
         assert fragment in message, message
 
 
+def test_strategy_names_come_from_the_motion_module() -> None:
+    from hri_sim.motion import STRATEGIES
+
+    for name in STRATEGIES:
+        assert loads(f"[episode]\nstrategy = '{name}'\n").episode.strategy == name
+    with pytest.raises(ScenarioError, match="strategy"):
+        loads("[episode]\nstrategy = 'lazy'\n")
+
+
 def test_missing_file(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError, match="cannot read scenario"):
         load(tmp_path / "nope.toml")

@@ -93,8 +93,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         summary = run_episode(scenario, seed=seed, duration=args.duration,
                               controller=controller, observers=observers)
-    except Unrealizable as e:
-        return _fail(f"{scenario.source}: the scenario's game is unrealizable: {e}")
+    except Unrealizable:
+        lo, hi = scenario.game.initial_backlog or (0, scenario.game.levels)
+        return _fail(f"{scenario.source}: no winning strategy for an initial backlog of "
+                     f"{scenario.game.format_percent(lo)} .. {scenario.game.format_percent(hi)} "
+                     f"({lo}..{hi} units); `hri-sim analyze` lists the realizable ones "
+                     "(--controller naive runs anyway)")
     _print(format_summary(summary))
     if args.rrd is not None:
         _print(f"  recording: {args.rrd}")

@@ -208,11 +208,16 @@ def controller_for(params: WorkCellParams, kind: str, strategy: str = "default")
 
 
 def _monitor(params: WorkCellParams) -> Any:
+    """The runtime monitor; its response bound comes from the solved game when it is won."""
     from hri_sim.monitors import Monitor, default_response_bound
+    from synthesis.strategy import Unrealizable
 
     spec = generate(params)
-    bound = default_response_bound(spec, _solved(params).transducer.solution)
-    return Monitor(spec, response_bound=bound)
+    try:
+        solution = _solved(params).transducer.solution
+    except Unrealizable:  # e.g. the naive controller from an unwinnable initial backlog
+        solution = None
+    return Monitor(spec, response_bound=default_response_bound(spec, solution))
 
 
 # --------------------------------------------------------------------------- people

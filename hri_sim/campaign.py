@@ -502,8 +502,11 @@ def _chunks(tasks: Sequence[EpisodeTask], size: int) -> list[list[EpisodeTask]]:
 
 
 def _mp_context() -> Any:
-    """fork where available (workers inherit the parent's built context), else spawn."""
-    return multiprocessing.get_context("fork" if _forks() else "spawn")
+    """fork (workers inherit the parent's built context) where safe, else forkserver/spawn."""
+    if _forks():
+        return multiprocessing.get_context("fork")
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
 
 
 def _progress(total: int, enabled: bool) -> Any:
@@ -612,7 +615,9 @@ def _collect(batch: list[EpisodeResult], results: list[EpisodeResult | None],
 
 
 def _forks() -> bool:
-    return "fork" in multiprocessing.get_all_start_methods()
+    """Whether workers are forked (Python 3.11 on POSIX); later Pythons warn about forking
+    threaded processes, so they get spawn-safe tasks in fresh interpreters instead."""
+    return sys.version_info < (3, 12) and "fork" in multiprocessing.get_all_start_methods()
 
 
 def _execute(chunks: list[list[EpisodeTask]], workers: int) -> Iterable[list[EpisodeResult]]:
@@ -620,10 +625,15 @@ def _execute(chunks: list[list[EpisodeTask]], workers: int) -> Iterable[list[Epi
         for c in chunks:
             yield run_chunk(c)
         return
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context()) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context())
+    try:
         futures = [pool.submit(run_chunk, c) for c in chunks]
         for f in as_completed(futures):
             yield f.result()
+    except BaseException:  # an error or Ctrl-C: do not wait for the remaining episodes
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 # --------------------------------------------------------------------------- printing

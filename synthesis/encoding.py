@@ -5,7 +5,7 @@ Integers ``v:lo...hi`` are stored as the unsigned number ``v - lo`` in
 names them (``v@0.lo.hi``, ``v@1``, ``v@2``, ...; a Boolean keeps its own name); the primed copy
 of bit ``b`` is ``b'``. The initial BDD order interleaves every bit with its primed copy (inputs
 first, then outputs, in declaration order); dynamic reordering may then move every bit freely
-(tying each pair together made basicEvasion about 30 % slower).
+(tying each pair together as a CUDD group did the same BDD work on basicEvasion, within 3 %).
 
 Integer terms compile to a :class:`Term`: a little-endian vector of bit BDDs plus an integer
 offset, whose value is ``unsigned(bits) + offset``. Addition is a ripple-carry adder that keeps

@@ -156,6 +156,9 @@ class Game:
         """
         return self.env_forall(self.sys_exists(target))
 
+    cox = cpre
+    """The paper's name for :meth:`cpre`."""
+
     def sys_exists(self, target: BDD) -> BDD:
         """exists y'. rho_s & target (the system half of :meth:`cpre`)."""
         return self._and_exists(self.sys_trans, target, self._yp)

@@ -274,3 +274,18 @@ def test_omega_agrees_on_the_paper_game() -> None:
     _need(REFERENCE)
     game = compile_spec(parse_file(REFERENCE))
     assert solve(game).winning == _omega_winning(game)  # liveness there is state-based
+
+
+def test_cpre_is_mealy_cox() -> None:
+    game = compile_spec(corridor(8))
+    at0 = game.expr_to_bdd(Compare("=", Var("pos"), IntConst(0)))
+    at1 = game.expr_to_bdd(Compare("<=", Var("pos"), IntConst(1)))
+    # the person may block, and then the robot must stay: only pos = 0 forces pos' = 0
+    assert game.cpre(game.prime(at0)) == at0
+    assert game.cox(game.prime(at1)) == at1
+    # unconstrained next state: every state has an answer
+    assert game.cpre(game.bdd.true) == game.bdd.true
+    # Mealy: the system answers the environment's next input
+    copy = compile_spec(_bool_spec())
+    same = copy.expr_to_bdd(BinOp("<->", Var("b", True), Var("a", True)))
+    assert copy.cpre(same) == copy.bdd.true

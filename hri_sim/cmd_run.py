@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import sys
@@ -21,6 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="simulated seconds (default: the scenario's [episode] duration)")
     parser.add_argument("--rrd", type=Path, default=None, metavar="FILE",
                         help="write a Rerun recording of the episode to FILE")
+    parser.add_argument("--camera-hz", type=float, default=0.0, metavar="HZ",
+                        help="with --rrd: also record the head camera at HZ images per "
+                             "simulated second (default 0: off; ~25 ms per image on CPU)")
     parser.add_argument("--summary", type=Path, default=None, metavar="FILE.json",
                         help="write the episode summary (with the per-step trace) as JSON")
     parser.add_argument("--controller", choices=_CONTROLLERS, default=None,
@@ -33,16 +37,13 @@ def _fail(message: str) -> int:
     return 2
 
 
-def _recorder(path: Path, scenario: Any) -> Any:
-    """The Rerun recorder observer, imported lazily."""
-    from hri_sim import recorder
-
+def _recorder(path: Path, scenario: Any, camera_hz: float) -> Any:
+    """The Rerun recorder observer, imported lazily (``hri-sim run`` without --rrd never
+    loads rerun)."""
+    recorder = importlib.import_module("hri_sim.recorder")
     params = scenario.game
-    try:
-        return recorder.Recorder(path, levels=params.levels, bl_min=params.bl_min_exclusive,
-                                 bl_max=params.bl_max)
-    except TypeError:  # an older signature without the bounds
-        return recorder.Recorder(path)
+    return recorder.Recorder(path, camera_hz=camera_hz, levels=params.levels,
+                             bl_min=params.bl_min_exclusive, bl_max=params.bl_max)
 
 
 def format_summary(s: Any) -> str:
@@ -82,11 +83,13 @@ def run(args: argparse.Namespace) -> int:
     observers = []
     if args.rrd is not None:
         try:
-            observers.append(_recorder(args.rrd, scenario))
+            observers.append(_recorder(args.rrd, scenario, args.camera_hz))
         except ImportError as e:
             return _fail(f"--rrd needs hri_sim.recorder and rerun-sdk ({e})")
         except OSError as e:
             return _fail(f"cannot write {args.rrd}: {e}")
+        except ValueError as e:
+            return _fail(f"--rrd: {e}")
     from hri_sim.episode import run_episode
     from synthesis.strategy import Unrealizable
 

@@ -23,25 +23,29 @@ sections (values outside the range break them), as in Slugs.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from synthesis.explicit_eval import (
+    ClauseCheck,
+    Enumerator,
+    MaskFn,
+    compile_clauses,
+    compile_mask,
+    legal_assignments,
+)
 from synthesis.spec import (
     SLUGS_HEADER,
-    Add,
     BinOp,
     BoolConst,
     Clause,
     Compare,
-    Expr,
     IntConst,
-    Not,
     Spec,
     Var,
     Variable,
-    variables_of,
 )
 
 __all__ = [
@@ -50,6 +54,7 @@ __all__ = [
     "StrategyFormatError",
     "VerifyResult",
     "compile_clauses",
+    "compile_mask",
     "legal_assignments",
     "range_clause",
     "load_machine",
@@ -62,10 +67,6 @@ __all__ = [
 
 Value = int | bool
 State = dict[str, Value]
-ClauseCheck = Callable[[Mapping[str, Value], Mapping[str, Value] | None], int]
-"""A compiled conjunction: returns the index of the first failing clause, or -1."""
-
-_MAX_DEPTH = 40
 
 
 class StrategyFormatError(ValueError):
@@ -87,127 +88,6 @@ class VerifyResult:
     reason: str = ""
     node: int | None = None
     clause: Clause | None = None
-
-
-# --------------------------------------------------------------------------- formula compiler
-
-
-class _Emitter:
-    """Turns expression DAGs into Python source, sharing repeated subterms as temporaries."""
-
-    def __init__(self) -> None:
-        self.lines: list[str] = []
-        self._names: dict[int, str] = {}
-        self._count = 0
-
-    def _temp(self, code: str) -> str:
-        name = f"t{self._count}"
-        self._count += 1
-        self.lines.append(f"    {name} = {code}")
-        return name
-
-    def expr(self, root: Expr) -> str:
-        """Returns Python source for `root` (iterative post-order, DAG-aware)."""
-        refs: dict[int, int] = {}
-        stack = [root]
-        while stack:
-            n = stack.pop()
-            refs[id(n)] = refs.get(id(n), 0) + 1
-            if refs[id(n)] == 1:
-                stack.extend(_kids(n))
-        code: dict[int, tuple[str, int]] = {}
-        work: list[tuple[Expr, bool]] = [(root, False)]
-        while work:
-            n, done = work.pop()
-            k = id(n)
-            if k in code:
-                continue
-            if not done:
-                work.append((n, True))
-                work.extend((c, False) for c in _kids(n) if id(c) not in code)
-                continue
-            src, depth = self._node(n, code)
-            if k in self._names:
-                src, depth = self._names[k], 0
-            elif depth > _MAX_DEPTH or (refs[k] > 1 and depth > 0):
-                src = self._temp(src)
-                self._names[k] = src
-                depth = 0
-            code[k] = (src, depth)
-        return code[id(root)][0]
-
-    @staticmethod
-    def _node(n: Expr, code: dict[int, tuple[str, int]]) -> tuple[str, int]:
-        if isinstance(n, BoolConst):
-            return ("True" if n.value else "False"), 0
-        if isinstance(n, IntConst):
-            return str(n.value), 0
-        if isinstance(n, Var):
-            return f"{'n' if n.primed else 'c'}[{n.name!r}]", 0
-        if isinstance(n, Not):
-            a, d = code[id(n.arg)]
-            return f"(not {a})", d + 1
-        a, da = code[id(n.left)]
-        b, db = code[id(n.right)]
-        d = max(da, db) + 1
-        if isinstance(n, Add):
-            return f"({a} + {b})", d
-        if isinstance(n, Compare):
-            op = "==" if n.op == "=" else n.op
-            return f"({a} {op} {b})", d
-        op = {"&": "and", "|": "or", "->": "->", "<->": "==", "^": "!="}[n.op]
-        if op == "->":
-            return f"((not {a}) or {b})", d
-        if op in ("==", "!="):
-            return f"(bool({a}) {op} bool({b}))", d
-        return f"({a} {op} {b})", d
-
-
-def _kids(n: Expr) -> tuple[Expr, ...]:
-    if isinstance(n, Not):
-        return (n.arg,)
-    if isinstance(n, BinOp | Compare | Add):
-        return (n.left, n.right)
-    return ()
-
-
-def compile_clauses(exprs: Sequence[Expr]) -> ClauseCheck:
-    """Compiles a conjunction to one fast function.
-
-    Args:
-        exprs: The conjuncts, in order.
-
-    Returns:
-        ``f(cur, nxt)`` giving the index of the first conjunct that is false, or -1 when all
-        hold. ``cur`` holds unprimed values, ``nxt`` primed ones (may be None when unused).
-    """
-    em = _Emitter()
-    body: list[str] = []
-    for i, e in enumerate(exprs):
-        em.lines = []
-        src = em.expr(e)
-        body.extend(em.lines)
-        body.append(f"    if not {src}: return {i}")
-    source = "def _f(c, n):\n" + "\n".join(body) + ("\n" if body else "") + "    return -1\n"
-    scope: dict[str, Any] = {}
-    exec(compile(source, "<spec>", "exec"), scope)  # noqa: S102 - generated from our own AST
-    return scope["_f"]
-
-
-def compile_mask(exprs: Sequence[Expr]) -> Callable[[Mapping[str, Value], Any], int]:
-    """Compiles formulas to one function returning the bit mask of those that hold."""
-    em = _Emitter()
-    body: list[str] = []
-    for i, e in enumerate(exprs):
-        em.lines = []
-        src = em.expr(e)
-        body.extend(em.lines)
-        body.append(f"    if {src}: m |= {1 << i}")
-    source = "def _f(c, n):\n    m = 0\n" + "\n".join(body) + ("\n" if body else "")
-    source += "    return m\n"
-    scope: dict[str, Any] = {}
-    exec(compile(source, "<spec>", "exec"), scope)  # noqa: S102 - generated from our own AST
-    return scope["_f"]
 
 
 # --------------------------------------------------------------------------- spec tables
@@ -249,7 +129,7 @@ class _Compiled:
 
     clauses: dict[str, tuple[Clause, ...]]
     checks: dict[str, ClauseCheck]
-    mask: Callable[[Mapping[str, Value], Any], int]
+    mask: MaskFn
 
     @staticmethod
     def of(spec: Spec) -> _Compiled:
@@ -258,117 +138,6 @@ class _Compiled:
                   if k.endswith(("init", "safety"))}
         mask = compile_mask([c.expr for k in ("env_prog", "sys_prog") for c in clauses[k]])
         return _Compiled(clauses, checks, mask)
-
-
-class Enumerator:
-    """Enumerates the valuations of some variables that satisfy a set of clauses.
-
-    Backtracking search: the variables are ordered greedily so that clauses become decidable
-    early, and each clause is checked as soon as all the variables it mentions (among
-    `variables`, primed or not as selected) have a value, so large products are pruned early.
-    The clauses are compiled once; :meth:`run` may be called for many fixed contexts.
-
-    Args:
-        variables: The variables to assign (values within their declared range).
-        clauses: Constraints over the fixed context and the assigned variables.
-        primed: True to assign next-state (primed) references, False for current ones.
-    """
-
-    def __init__(self, variables: Sequence[Variable], clauses: Sequence[Clause], *,
-                 primed: bool) -> None:
-        names = {v.name for v in variables}
-        uses = [{n for n, p in variables_of(c.expr) if p == primed and n in names}
-                for c in clauses]
-        order = _greedy_order([v.name for v in variables], uses)
-        index = {n: i for i, n in enumerate(order)}
-        levels: list[list[Expr]] = [[] for _ in range(len(variables) + 1)]
-        for c, used in zip(clauses, uses, strict=True):
-            levels[max((index[n] + 1 for n in used), default=0)].append(c.expr)
-        self._checks = [compile_clauses(lv) if lv else None for lv in levels]
-        by_name = {v.name: v for v in variables}
-        self._vars = [(n, tuple(by_name[n].values())) for n in order]
-        self._names = [v.name for v in variables]
-        self._primed = primed
-        self.context = frozenset(n for c in clauses for n, p in variables_of(c.expr)
-                                 if not (p == primed and n in names))
-        """The (name, primed) references the clauses read from the context, as names."""
-
-    def run(self, cur: Mapping[str, Value],
-            fixed: Mapping[str, Value] | None = None) -> Iterator[State]:
-        """Yields every satisfying valuation (dict name -> value, in declaration order).
-
-        Args:
-            cur: Values of the references that are not being assigned (the current state when
-                assigning primed variables).
-            fixed: With primed assignment, values of other primed references (e.g. the next
-                inputs when enumerating the system's answers).
-        """
-        assign: dict[str, Value] = dict(fixed or {})
-        if self._primed:
-            c_view, n_view = cur, assign
-        else:
-            assign = {**cur, **assign}
-            c_view = n_view = assign
-        checks, variables, names = self._checks, self._vars, self._names
-        if checks[0] is not None and checks[0](c_view, n_view) >= 0:
-            return
-        depth = len(variables)
-        pos = [0] * depth
-        k = 0
-        while k >= 0:
-            if k == depth:
-                yield {n: assign[n] for n in names}
-                k -= 1
-                continue
-            name, values = variables[k]
-            if pos[k] == len(values):
-                pos[k] = 0
-                k -= 1
-                continue
-            assign[name] = values[pos[k]]
-            pos[k] += 1
-            chk = checks[k + 1]
-            if chk is None or chk(c_view, n_view) < 0:
-                k += 1
-
-
-def _greedy_order(names: list[str], uses: list[set[str]]) -> list[str]:
-    """Orders variables so that as many clauses as possible are complete as early as possible."""
-    left = list(names)
-    done: set[str] = set()
-    order: list[str] = []
-    while left:
-        def score(n: str) -> tuple[int, int, int]:
-            complete = sum(1 for u in uses if n in u and u <= done | {n})
-            closer = sum(1 for u in uses if n in u)
-            return (complete, closer, -names.index(n))
-
-        best = max(left, key=score)
-        left.remove(best)
-        done.add(best)
-        order.append(best)
-    return order
-
-
-def legal_assignments(
-    variables: Sequence[Variable],
-    clauses: Sequence[Clause],
-    cur: Mapping[str, Value],
-    *,
-    primed: bool,
-) -> Iterator[State]:
-    """Enumerates the valuations of `variables` satisfying every clause (see :class:`Enumerator`).
-
-    Args:
-        variables: The variables to assign.
-        clauses: The constraints.
-        cur: Fixed values of the other references.
-        primed: True to assign primed references, False for current ones.
-
-    Yields:
-        Dicts name -> value of the assigned variables, in lexicographic value order.
-    """
-    yield from Enumerator(variables, clauses, primed=primed).run(cur)
 
 
 # --------------------------------------------------------------------------- strategy files

@@ -36,8 +36,9 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key, compile_expr
-from synthesis.spec import BinOp, Expr, Not, Spec, Variable
+from hri_sim.monitors import CompiledClause, Monitor, Violation, clause_key
+from synthesis.explicit_eval import Enumerator
+from synthesis.spec import Not, Spec
 
 __all__ = [
     "AbstractEpisode",
@@ -286,117 +287,6 @@ class Faults:
         return out
 
 
-# --------------------------------------------------------------------------- enumeration
-
-
-@dataclass(frozen=True)
-class _Check:
-    index: int
-    fn: Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
-
-
-def _search_order(variables: Sequence[Variable],
-                  reads: Sequence[frozenset[str]]) -> list[Variable]:
-    """Greedy variable order: next the one that completes the most clauses per value."""
-    left = list(variables)
-    done: set[str] = set()
-    order: list[Variable] = []
-    while left:
-        def score(v: Variable) -> tuple[float, int]:
-            have = done | {v.name}
-            completed = sum(1 for r in reads if r and v.name in r and r <= have)
-            return (completed / v.size, -v.size)
-
-        best = max(left, key=score)
-        order.append(best)
-        done.add(best.name)
-        left.remove(best)
-    return order
-
-
-class _Enumerator:
-    """Backtracking enumeration of the assignments to some variables allowed by clauses.
-
-    Each clause is checked right after the last variable it reads is assigned; a clause can
-    be required to hold or (for fault injection) to fail.
-    """
-
-    def __init__(self, variables: Sequence[Variable], clauses: Sequence[CompiledClause],
-                 primed: bool) -> None:
-        self.primed = primed
-        self.variables = tuple(variables)
-        names = {v.name for v in variables}
-        self.reads = [frozenset(n for n, p in c.reads if p == primed and n in names)
-                      for c in clauses]
-        self.order = _search_order(self.variables, self.reads)
-        self.clauses = tuple(clauses)
-        position = {v.name: k for k, v in enumerate(self.order)}
-        self.depth_of = [max((position[n] for n in r), default=-1) for r in self.reads]
-        self.values = [tuple(v.values()) for v in self.order]
-        self.names = [v.name for v in self.order]
-        self.out_index = [self.names.index(v.name) for v in self.variables]
-        self._plans: dict[int | None, tuple[_Check | None, list[_Check | None]]] = {}
-
-    def _plan(self, negate: int | None) -> tuple[_Check | None, list[_Check | None]]:
-        """One compiled conjunction per depth (clause `negate` required false), cached."""
-        plan = self._plans.get(negate)
-        if plan is None:
-            groups: list[list[Expr]] = [[] for _ in range(len(self.order) + 1)]
-            for i, c in enumerate(self.clauses):
-                e = c.clause.expr
-                groups[self.depth_of[i] + 1].append(Not(e) if i == negate else e)
-            fns = [_Check(d, compile_expr(_and_all(g))) if g else None for d, g in
-                   enumerate(groups)]
-            plan = (fns[0], fns[1:])
-            self._plans[negate] = plan
-        return plan
-
-    def solutions(self, fixed: Mapping[str, Any], negate: int | None = None
-                  ) -> list[StateTuple]:
-        """All assignments (tuples in the given variable order) satisfying the clauses.
-
-        Args:
-            fixed: Values of the other side (the current state when enumerating primed inputs;
-                unused otherwise).
-            negate: Index of a clause that must be *false* instead of true.
-        """
-        before, at = self._plan(negate)
-        assign: dict[str, Any] = {}
-        cur, nxt = (fixed, assign) if self.primed else (assign, fixed)
-        if before is not None and not before.fn(cur, nxt):
-            return []
-        out: list[StateTuple] = []
-        depth_count = len(self.order)
-        names, values, out_index = self.names, self.values, self.out_index
-
-        def rec(d: int) -> None:
-            name, check = names[d], at[d]
-            last = d + 1 == depth_count
-            for value in values[d]:
-                assign[name] = value
-                if check is not None and not check.fn(cur, nxt):
-                    continue
-                if last:
-                    row = [assign[n] for n in names]
-                    out.append(tuple(row[k] for k in out_index))
-                else:
-                    rec(d + 1)
-            del assign[name]
-
-        if depth_count:
-            rec(0)
-        else:
-            out.append(())
-        return out
-
-
-def _and_all(exprs: Sequence[Expr]) -> Expr:
-    out = exprs[0]
-    for e in exprs[1:]:
-        out = BinOp("&", out, e)
-    return out
-
-
 # --------------------------------------------------------------------------- the game
 
 
@@ -434,8 +324,11 @@ class AbstractGame:
         self.names = tuple(v.name for v in spec.variables)
         self._n_in = len(spec.env_vars)
         self._check_env_trans_reads()
-        self._trans = _Enumerator(spec.env_vars, self.monitor.env_safety, primed=True)
-        self._init_enum = _Enumerator(spec.env_vars, self.monitor.env_init, primed=False)
+        self._trans = Enumerator(spec.env_vars, [c.clause for c in self.monitor.env_safety],
+                                 primed=True)
+        self._init_enum = Enumerator(spec.env_vars, [c.clause for c in self.monitor.env_init],
+                                     primed=False)
+        self._fault_enums: dict[int, Enumerator] = {}
         names = {v.name for v in spec.variables}
         self.track = track if track is not None else ("BL" if "BL" in names else None)
         if self.track is not None and self.track not in names:
@@ -497,7 +390,7 @@ class AbstractGame:
         """The next inputs ENV_TRANS allows from state `sid` (cached)."""
         moves = self._moves.get(sid)
         if moves is None:
-            moves = self._trans.solutions(self._states[sid])
+            moves = list(self._trans.rows(self._states[sid]))
             self._moves[sid] = moves
         return moves
 
@@ -506,9 +399,19 @@ class AbstractGame:
         key = (sid, clause)
         moves = self._fault_moves.get(key)
         if moves is None:
-            moves = self._trans.solutions(self._states[sid], negate=clause)
+            moves = list(self._fault_enumerator(clause).rows(self._states[sid]))
             self._fault_moves[key] = moves
         return moves
+
+    def _fault_enumerator(self, clause: int) -> Enumerator:
+        """The enumerator of next inputs with ENV_TRANS clause `clause` negated (cached)."""
+        enum = self._fault_enums.get(clause)
+        if enum is None:
+            exprs = [Not(c.clause.expr) if i == clause else c.clause.expr
+                     for i, c in enumerate(self.monitor.env_safety)]
+            enum = Enumerator(self.input_vars, exprs, primed=True)
+            self._fault_enums[clause] = enum
+        return enum
 
     # ---- nodes
 
@@ -556,7 +459,7 @@ class AbstractGame:
         """
         if self._initial is None:
             out = []
-            for inputs in self._init_enum.solutions({}):
+            for inputs in self._init_enum.rows({}):
                 in_map = dict(zip(self.names[: self._n_in], inputs, strict=True))
                 try:
                     outputs, memory = self.controller.start(in_map)

@@ -17,25 +17,12 @@ because the controller's proof no longer covers them.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from synthesis.spec import (
-    Add,
-    BinOp,
-    BoolConst,
-    Clause,
-    Compare,
-    Expr,
-    IntConst,
-    Not,
-    Spec,
-    Var,
-    Variable,
-    evaluate,
-    variables_of,
-)
+from synthesis import explicit_eval
+from synthesis.spec import Clause, Expr, Spec, Variable, variables_of
 
 __all__ = [
     "CheckFn",
@@ -50,124 +37,20 @@ __all__ = [
 ]
 
 Kind = Literal["assumption", "guarantee"]
-CheckFn = Callable[[Mapping[str, Any], Mapping[str, Any]], Any]
+CheckFn = explicit_eval.CheckFn
 """A compiled formula: ``f(cur, nxt) -> bool`` over two valuations (nxt may be empty)."""
-
-_BOOL_PY = {"&": "and", "|": "or"}
-_CMP_PY = {"=": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
-_PREC = {"<->": 1, "->": 2, "|": 3, "^": 3, "&": 4}
-_MAX_SOURCE = 1_000_000
-
-
-# --------------------------------------------------------------------------- formatting
-
-
-def format_expr(e: Expr) -> str:
-    """Structured-Slugs text of an expression (used when a clause has no source text)."""
-
-    def fmt(n: Expr, parent: int) -> str:
-        if isinstance(n, BoolConst):
-            return "TRUE" if n.value else "FALSE"
-        if isinstance(n, IntConst):
-            return str(n.value)
-        if isinstance(n, Var):
-            return n.name + ("'" if n.primed else "")
-        if isinstance(n, Not):
-            return "!" + fmt(n.arg, 9)
-        if isinstance(n, Add):
-            return f"{fmt(n.left, 7)} + {fmt(n.right, 7)}"
-        if isinstance(n, Compare):
-            return f"{fmt(n.left, 6)} {n.op} {fmt(n.right, 6)}"
-        prec = _PREC[n.op]
-        text = f"{fmt(n.left, prec)} {n.op} {fmt(n.right, prec + 1)}"
-        return f"({text})" if prec < parent else text
-
-    return fmt(e, 0)
+_NAME = "<monitor>"
 
 
 # --------------------------------------------------------------------------- compilation
 
 
-def _shared_nodes(e: Expr) -> set[int]:
-    """ids of nodes reached more than once (the DAG sharing of `.slugsin` memory buffers)."""
-    seen: set[int] = set()
-    shared: set[int] = set()
-    stack = [e]
-    while stack:
-        n = stack.pop()
-        if id(n) in seen:
-            shared.add(id(n))
-            continue
-        seen.add(id(n))
-        if isinstance(n, Not):
-            stack.append(n.arg)
-        elif isinstance(n, BinOp | Compare | Add):
-            stack.extend((n.left, n.right))
-    return shared
-
-
-class _SourceBuilder:
-    """Turns an AST into one Python expression; shared sub-DAGs become hoisted locals."""
-
-    def __init__(self, e: Expr) -> None:
-        self.shared = _shared_nodes(e)
-        self.hoisted: dict[int, str] = {}
-        self.lines: list[str] = []
-
-    def build(self, n: Expr) -> str:
-        k = id(n)
-        if k in self.hoisted:
-            return self.hoisted[k]
-        text = self._node(n)
-        if len(text) > _MAX_SOURCE:
-            raise RecursionError("formula too large for source generation")
-        if k in self.shared and not isinstance(n, Var | BoolConst | IntConst):
-            name = f"_t{len(self.hoisted)}"
-            self.lines.append(f"    {name} = {text}")
-            self.hoisted[k] = name
-            return name
-        return text
-
-    def _chain(self, n: BinOp) -> list[Expr]:
-        """Flattens a left/right-nested chain of one associative operator (`&` or `|`)."""
-        out: list[Expr] = []
-        stack: list[Expr] = [n.right, n.left]
-        while stack:
-            m = stack.pop()
-            if isinstance(m, BinOp) and m.op == n.op and id(m) not in self.shared:
-                stack.extend((m.right, m.left))
-            else:
-                out.append(m)
-        return out
-
-    def _node(self, n: Expr) -> str:
-        if isinstance(n, BoolConst | IntConst):
-            return repr(n.value)
-        if isinstance(n, Var):
-            return f"{'n' if n.primed else 'c'}[{n.name!r}]"
-        if isinstance(n, Not):
-            return f"(not {self.build(n.arg)})"
-        if isinstance(n, Add):
-            return f"({self.build(n.left)} + {self.build(n.right)})"
-        if isinstance(n, Compare):
-            return f"({self.build(n.left)} {_CMP_PY[n.op]} {self.build(n.right)})"
-        if n.op in _BOOL_PY:
-            parts = [self.build(m) for m in self._chain(n)]
-            return "(" + f" {_BOOL_PY[n.op]} ".join(parts) + ")"
-        a, b = self.build(n.left), self.build(n.right)
-        if n.op == "->":
-            return f"((not {a}) or {b})"
-        if n.op == "<->":
-            return f"(bool({a}) == bool({b}))"
-        return f"(bool({a}) != bool({b}))"
-
-
 def compile_expr(e: Expr) -> CheckFn:
-    """Compiles a formula to a closure ``f(cur, nxt)`` evaluating it with exact integers.
+    """Compiles a formula to a function ``f(cur, nxt)`` evaluating it with exact integers.
 
-    The AST is turned into Python source once (flattened `&`/`|` chains, short-circuit
-    evaluation, shared sub-DAGs hoisted into locals) and compiled with :func:`compile`.
-    Formulas too large or too deep for that fall back to :func:`synthesis.spec.evaluate`.
+    See :func:`synthesis.explicit_eval.compile_expr` (flat short-circuit chains, shared
+    sub-DAGs and very deep subterms in locals, an iterative fallback); the generated code is
+    named ``<monitor>``.
 
     Args:
         e: A Boolean formula of the spec.
@@ -175,56 +58,11 @@ def compile_expr(e: Expr) -> CheckFn:
     Returns:
         A function of two valuations (current, next) returning the formula's truth value.
     """
-    try:
-        builder = _SourceBuilder(e)
-        body = builder.build(e)
-        src = "def _f(c, n):\n" + "\n".join(builder.lines + [f"    return {body}"])
-        namespace: dict[str, Any] = {}
-        exec(compile(src, "<monitor>", "exec"), namespace)  # noqa: S102 - generated from the AST
-        return namespace["_f"]
-    except (RecursionError, MemoryError, SyntaxError):
-        return lambda c, n: _evaluate_iteratively(e, c, n)
+    return explicit_eval.compile_expr(e, filename=_NAME)
 
 
-def _evaluate_iteratively(e: Expr, cur: Mapping[str, Any], nxt: Mapping[str, Any]) -> Any:
-    """Evaluates `e` with an explicit stack (for formulas too deep for recursion)."""
-    memo: dict[int, Any] = {}
-    stack: list[tuple[Expr, bool]] = [(e, False)]
-    while stack:
-        n, ready = stack.pop()
-        if id(n) in memo:
-            continue
-        if isinstance(n, BoolConst | IntConst):
-            memo[id(n)] = n.value
-        elif isinstance(n, Var):
-            memo[id(n)] = (nxt if n.primed else cur)[n.name]
-        elif not ready:
-            stack.append((n, True))
-            kids = (n.arg,) if isinstance(n, Not) else (n.left, n.right)  # type: ignore[union-attr]
-            stack.extend((k, False) for k in kids)
-        elif isinstance(n, Not):
-            memo[id(n)] = not memo[id(n.arg)]
-        else:
-            memo[id(n)] = _apply(n, memo[id(n.left)], memo[id(n.right)])
-    return memo[id(e)]
-
-
-def _apply(n: Expr, a: Any, b: Any) -> Any:
-    if isinstance(n, Add):
-        return int(a) + int(b)
-    if isinstance(n, Compare):
-        return bool(evaluate(Compare(n.op, IntConst(int(a)), IntConst(int(b))), {}))
-    op = n.op  # type: ignore[union-attr]
-    a, b = bool(a), bool(b)
-    if op == "&":
-        return a and b
-    if op == "|":
-        return a or b
-    if op == "->":
-        return (not a) or b
-    if op == "<->":
-        return a == b
-    return a != b
+format_expr = explicit_eval.format_formula
+"""Structured-Slugs text of an expression (used when a clause has no source text)."""
 
 
 # --------------------------------------------------------------------------- records
@@ -344,6 +182,26 @@ class TransitionCheck:
 # --------------------------------------------------------------------------- the monitor
 
 
+def _section_mask(clauses: tuple[CompiledClause, ...], goals: bool) -> explicit_eval.MaskFn:
+    """One compiled function for a section: bits of the goals that hold, or of failed clauses."""
+    exprs = [c.clause.expr for c in clauses]
+    if goals:
+        return explicit_eval.compile_mask(exprs, filename=_NAME)
+    return explicit_eval.compile_failure_mask(exprs, filename=_NAME)
+
+
+def _bits(mask: int) -> tuple[int, ...]:
+    """Indices of the set bits of `mask`, ascending."""
+    out = []
+    i = 0
+    while mask:
+        if mask & 1:
+            out.append(i)
+        mask >>= 1
+        i += 1
+    return tuple(out)
+
+
 def _int_vars(spec: Spec) -> list[Variable]:
     return [v for v in spec.variables if not v.is_bool]
 
@@ -397,6 +255,7 @@ class Monitor:
     sys_safety: tuple[CompiledClause, ...] = field(init=False, repr=False)
     sys_prog: tuple[CompiledClause, ...] = field(init=False, repr=False)
     env_prog: tuple[CompiledClause, ...] = field(init=False, repr=False)
+    _masks: dict[str, explicit_eval.MaskFn] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.response_bound is None:
@@ -412,6 +271,9 @@ class Monitor:
                                 for c in s.sys_safety)
         self.sys_prog = tuple(_compile_clause(c, "sys_prog", "guarantee") for c in s.sys_prog)
         self.env_prog = tuple(_compile_clause(c, "env_prog", "assumption") for c in s.env_prog)
+        self._masks = {name: _section_mask(getattr(self, name), name.endswith("prog"))
+                       for name in ("env_init", "sys_init", "env_safety", "sys_safety",
+                                    "sys_prog", "env_prog")}
         self.reset()
 
     # ---- bookkeeping
@@ -429,28 +291,20 @@ class Monitor:
     def init_failures(self, state: Mapping[str, Any]) -> tuple[tuple[int, ...], tuple[int, ...]]:
         """Indices of failed ENV_INIT and SYS_INIT clauses at the initial state."""
         empty: dict[str, Any] = {}
-        env = tuple(i for i, c in enumerate(self.env_init) if not c.check(state, empty))
-        sys = tuple(i for i, c in enumerate(self.sys_init) if not c.check(state, empty))
-        return env, sys
+        m = self._masks
+        return _bits(m["env_init"](state, empty)), _bits(m["sys_init"](state, empty))
 
     def check_transition(self, state: Mapping[str, Any],
                          next_state: Mapping[str, Any]) -> TransitionCheck:
         """Stateless check of one transition: failed safety clauses and goals reached."""
-        env = tuple(i for i, c in enumerate(self.env_safety) if not c.check(state, next_state))
-        sys = tuple(i for i, c in enumerate(self.sys_safety) if not c.check(state, next_state))
-        goals = 0
-        for j, g in enumerate(self.sys_prog):
-            if g.check(state, next_state):
-                goals |= 1 << j
-        return TransitionCheck(env, sys, goals)
+        m = self._masks
+        return TransitionCheck(_bits(m["env_safety"](state, next_state)),
+                               _bits(m["sys_safety"](state, next_state)),
+                               m["sys_prog"](state, next_state))
 
     def env_goal_mask(self, state: Mapping[str, Any], next_state: Mapping[str, Any]) -> int:
         """Bit i set when ENV_LIVENESS goal i holds on the transition."""
-        mask = 0
-        for i, g in enumerate(self.env_prog):
-            if g.check(state, next_state):
-                mask |= 1 << i
-        return mask
+        return self._masks["env_prog"](state, next_state)
 
     # ---- stateful checks
 

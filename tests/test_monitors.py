@@ -88,7 +88,7 @@ def test_work_game_clauses_compile_to_generated_code(spec):
     m = Monitor(spec)
     for c in (*m.env_init, *m.sys_init, *m.env_safety, *m.sys_safety, *m.sys_prog):
         assert c.check.__code__.co_filename == "<monitor>", c.clause.label
-    from hri_sim.abstract import _and_all
+    from synthesis.explicit_eval import conjoin as _and_all
 
     whole = compile_expr(_and_all([c.expr for c in spec.env_safety]))
     assert whole.__code__.co_filename == "<monitor>"

@@ -122,3 +122,160 @@ def test_no_visit_after_the_scripted_ones() -> None:
     assert states[-1].phase is Phase.AWAY and math.isinf(states[-1].timer)
     assert sum(a.phase is Phase.AWAY and b.phase is Phase.WALKING_IN
                for a, b in zip(states, states[1:], strict=False)) == 1
+
+
+# ---- gated by spec steps (the closed loop's mode) ---------------------------------------------
+TD, TICK = 10.0, 0.1
+
+
+def _gated(**kw: object) -> PersonSchedule:
+    return PersonSchedule.for_layout(LAYOUT, "person_1", PersonParams(gated=True, **kw))
+
+
+def _run_gated(sched: PersonSchedule, steps: int, seed: int = 0, robot=lambda k: (0, 0),
+               occupied=lambda k: False) -> list:
+    """States at each boundary (after its transition) for `steps` spec steps of TD seconds."""
+    rng = np.random.default_rng(seed)
+    s = sched.initial(rng)
+    out = []
+    for k in range(steps):
+        rs, go = robot(k)
+        s = sched.on_step_boundary(s, rng, robot_cell=rs, robot_target=go,
+                                   cell_occupied=occupied(k))
+        out.append(s)
+        for _ in range(round(TD / TICK)):
+            s = sched.step(s, TICK, rng)
+    return out
+
+
+def test_gated_crossing_lasts_one_step_and_waits_for_a_boundary() -> None:
+    sched = _gated(visits=(15.0,))
+    rng = np.random.default_rng(0)
+    s = sched.initial(rng)
+    for _ in range(round(60.0 / TICK)):  # no boundary: never walks in, whatever the visits
+        s = sched.step(s, TICK, rng)
+    assert s.phase is Phase.AWAY and math.isinf(s.timer)
+    phases = [s.phase for s in _run_gated(sched, 5)]
+    # Boundaries at 0, 10, 20, ...: the visit at 15 s is served at 20 s, stands at 30 s,
+    # leaves at 40 s (Φd2: one step).
+    assert phases == [Phase.AWAY, Phase.AWAY, Phase.WALKING_IN, Phase.LEAVING, Phase.AWAY]
+    states = _run_gated(sched, 4)
+    assert states[2].reason == "scheduled" and states[2].visit == 1
+
+
+def test_gated_person_stands_at_the_station_by_the_next_boundary() -> None:
+    sched = _gated(visits=(0.0,))
+    rng = np.random.default_rng(0)
+    s = sched.on_step_boundary(sched.initial(rng), rng, robot_cell=0, robot_target=0)
+    for _ in range(round(TD / TICK)):
+        s = sched.step(s, TICK, rng)
+    assert s.phase is Phase.STANDING and (s.x, s.y) == pytest.approx(LAYOUT.station_xy(1))
+    s = sched.on_step_boundary(s, rng, robot_cell=0, robot_target=0)
+    for _ in range(round(TD / TICK)):
+        s = sched.step(s, TICK, rng)
+    assert s.phase is Phase.AWAY and (s.x, s.y) == pytest.approx(sched.park_xy)
+
+
+@pytest.mark.parametrize("robot", [(1, 1), (0, 1), (1, 2), (2, 1)])
+def test_gated_crossing_never_where_the_robot_is_or_goes(robot: tuple[int, int]) -> None:
+    sched = _gated(visits=(0.0,), rate_per_step=1.0)
+    blocked = _run_gated(sched, 3, robot=lambda k: robot if k < 2 else (0, 0))
+    assert [s.phase for s in blocked][:2] == [Phase.AWAY, Phase.AWAY]
+    assert blocked[2].phase is Phase.WALKING_IN and blocked[2].reason == "scheduled"
+    other = _run_gated(sched, 1, robot=lambda k: (2, 3))
+    assert other[0].phase is Phase.WALKING_IN
+
+
+def test_gated_crossing_waits_for_the_cell_to_be_free() -> None:
+    sched = _gated(visits=(0.0,))
+    states = _run_gated(sched, 3, occupied=lambda k: k < 2)
+    assert [s.phase for s in states] == [Phase.AWAY, Phase.AWAY, Phase.WALKING_IN]
+
+
+def test_gated_random_crossings_draw_once_per_boundary_whatever_happens() -> None:
+    sched = _gated(rate_per_step=0.3)
+
+    def after(robot: tuple[int, int]) -> float:
+        rng = np.random.default_rng(4)
+        s = sched.initial(rng)
+        for _ in range(20):
+            s = sched.on_step_boundary(s, rng, robot_cell=robot[0], robot_target=robot[1])
+            for _ in range(round(TD / TICK)):
+                s = sched.step(s, TICK, rng)
+        return float(rng.random())
+
+    assert after((0, 0)) == after((1, 1))  # same stream whether the robot blocks or not
+    states = _run_gated(sched, 200, seed=4)
+    starts = sum(a.phase is not Phase.WALKING_IN and b.phase is Phase.WALKING_IN
+                 for a, b in zip(states, states[1:], strict=False))
+    assert 25 <= starts <= 60  # ~0.3 of the boundaries where the person is parked
+    assert all(s.reason == "random" for s in states if s.phase is Phase.WALKING_IN)
+    assert _run_gated(sched, 50, seed=4) == _run_gated(sched, 50, seed=4)
+    assert _run_gated(sched, 50, seed=4) != _run_gated(sched, 50, seed=5)
+
+
+def test_gated_faults_long_block_and_intrusion() -> None:
+    long = _run_gated(_gated(visits=(0.0,), long_block_prob=1.0), 4)
+    assert [s.phase for s in long] == [Phase.WALKING_IN, Phase.STANDING, Phase.LEAVING,
+                                       Phase.AWAY]
+    assert long[0].steps_left == 2 and "stays 2 steps: fault" in long[0].reason
+    intruder = _gated(intrude_target_prob=1.0)
+    into = _run_gated(intruder, 1, robot=lambda k: (0, 1))
+    assert into[0].phase is Phase.WALKING_IN and "target cell: fault" in into[0].reason
+    for robot in ((1, 1), (0, 2), (0, 0)):  # already there, or heading elsewhere
+        assert _run_gated(intruder, 1, robot=lambda k, r=robot: r)[0].phase is Phase.AWAY
+    assert _run_gated(intruder, 1, robot=lambda k: (0, 1), occupied=lambda k: True
+                      )[0].phase is Phase.AWAY
+
+
+def test_gated_parameters_are_validated() -> None:
+    with pytest.raises(ScheduleError, match="key 'rate_per_step': needs gated = true"):
+        PersonParams(rate_per_step=0.1)
+    with pytest.raises(ScheduleError, match="key 'long_block_prob': must be a probability"):
+        PersonParams(gated=True, long_block_prob=1.5)
+    with pytest.raises(ScheduleError, match=r"s.toml \[people\]: key 'gated'"):
+        PersonParams.from_mapping({"gated": "yes"}, "s.toml [people]")
+    assert PersonParams(gated=True, visits=(5.0, 5.0)).visits == (5.0, 5.0)
+    timed = _schedule(visits=(1.0,))
+    with pytest.raises(ValueError, match="gated"):
+        timed.on_step_boundary(timed.initial(np.random.default_rng(0)),
+                               np.random.default_rng(0), robot_cell=0, robot_target=0)
+
+
+# ---- breaks drawn within the episode ---------------------------------------------------------
+def _presence(worker: WorkerSchedule, seed: int, seconds: float, dt: float = 1.0) -> list[bool]:
+    rng = np.random.default_rng(seed)
+    s = worker.initial(rng)
+    out = [s.present]
+    for _ in range(round(seconds / dt)):
+        s = worker.step(s, dt, rng)
+        out.append(s.present)
+    return out
+
+
+def test_worker_random_breaks_fall_within_the_horizon() -> None:
+    params = WorkerParams(random_breaks=2, random_break_duration=(60.0, 180.0), horizon=900.0)
+    worker = WorkerSchedule(params)
+    for seed in range(20):
+        drawn = worker.initial(np.random.default_rng(seed)).drawn_breaks
+        assert len(drawn) == 2 and list(drawn) == sorted(drawn)
+        for a, b in drawn:
+            assert 60.0 <= a and b <= 900.0 - 60.0 + 1e-9 and 60.0 <= b - a <= 180.0
+    p = _presence(worker, 3, 900.0)
+    away = p.count(False)
+    drawn = worker.initial(np.random.default_rng(3)).drawn_breaks
+    union = len({t for a, b in drawn for t in range(901) if a <= t < b})
+    assert away == union > 0
+    assert p == _presence(worker, 3, 900.0) and p != _presence(worker, 4, 900.0)
+    short = WorkerSchedule(WorkerParams(random_breaks=1, random_break_duration=(100.0, 100.0),
+                                        horizon=150.0))
+    assert short.initial(np.random.default_rng(0)).drawn_breaks == ((60.0, 160.0),)
+
+
+def test_worker_random_break_parameters_are_validated() -> None:
+    with pytest.raises(ScheduleError, match="key 'horizon'"):
+        WorkerParams(random_breaks=1)
+    with pytest.raises(ScheduleError, match="key 'random_break_duration'"):
+        WorkerParams(random_break_duration=(180.0, 60.0))
+    with pytest.raises(ScheduleError, match=r"\[worker\]: key 'random_breaks'"):
+        WorkerParams.from_mapping({"random_breaks": 1.5}, "s.toml [worker]")

@@ -9,9 +9,14 @@ the monitors check the transition, and the executive starts the next action.
 
 Randomness: one ``numpy.random.Generator`` seeded with the episode seed; its children (``spawn``)
 drive, in this order, the episode's initial draws (initial backlog, worker rate), the obstacle
-people (spawned again: one child per person, one for the people faults), the worker's breaks,
-the backlog noise and the drop-off failures. Same scenario and seed
--> the same episode, bit for bit (only ``wall_seconds`` differs).
+people (spawned again: one child per person), the worker's breaks, the backlog noise and the
+drop-off failures. Same scenario and seed -> the same episode, bit for bit (only
+``wall_seconds`` differs).
+
+People and the worker's presence are the pure, seeded schedules of :mod:`hri_sim.humans`
+(:func:`person_params` and :func:`worker_params` map the scenario onto them); this module only
+feeds them the robot's cell and target at each spec-step boundary, steps them each control
+tick, moves the mocap figures and emits the events.
 
 Observers (the recorder is one; every callback is optional):
 
@@ -39,7 +44,6 @@ ENV_INIT again, and the monitors keep reporting.
 from __future__ import annotations
 
 import functools
-import math
 import time as _time
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
@@ -50,6 +54,14 @@ import numpy as np
 from hri_sim import propositions
 from hri_sim.backlog import BacklogParams, BacklogState
 from hri_sim.executive import Executive, StepPlan
+from hri_sim.humans import (
+    PersonParams,
+    PersonSchedule,
+    Phase,
+    WorkerParams,
+    WorkerSchedule,
+    WorkerState,
+)
 from hri_sim.scenario import CONTROLLERS, Scenario
 from hri_sim.skills import Skills
 from hri_sim.task_spec import WorkCellParams, generate
@@ -60,12 +72,10 @@ __all__ = [
     "EpisodeSummary",
     "SpecStepRecord",
     "controller_for",
+    "person_params",
     "run_episode",
+    "worker_params",
 ]
-
-_WALK_SPEED = 1.0  # m/s of a crossing person
-_STAND_OFFSET = 0.0  # m from the corridor axis where a crossing person stands
-
 
 # --------------------------------------------------------------------------- records
 
@@ -223,129 +233,87 @@ def _monitor(params: WorkCellParams) -> Any:
 # --------------------------------------------------------------------------- people
 
 
-@dataclass
-class _Person:
-    name: str
-    home: tuple[float, float]
-    cell: int
-    xy: tuple[float, float]
-    target: tuple[float, float]
-    rng: np.random.Generator
-    phase: str = "parked"  # parked | entering | standing | leaving
-    steps_left: int = 0
+def person_params(scenario: Scenario) -> dict[str, tuple[int, PersonParams]]:
+    """Each obstacle person's corridor cell and gated schedule, from the scenario.
+
+    Person k stands in corridor cell ``k mod (N - 1)`` + 1 (their own, as the layout parks
+    them); the ``[people] crossings`` of a cell go to that cell's people in turn (by time);
+    ``rate_per_step`` and the faults ``long_block_prob`` / ``intrude_target_prob`` apply to
+    everyone.
+
+    Returns:
+        ``{name: (cell, params)}`` in the layout's order of people (empty without corridor).
+    """
+    layout = scenario.cell
+    cells = layout.corridor_cells or ()
+    names = list(layout.people or ()) if cells else []
+    cell_of = {name: cells[k % len(cells)] for k, name in enumerate(names)}
+    visits: dict[str, list[float]] = {name: [] for name in names}
+    for cell in cells:
+        mine = [n for n in names if cell_of[n] == cell]
+        times = sorted(c.time for c in scenario.people.crossings if c.cell == cell)
+        for k, t in enumerate(times if mine else ()):
+            visits[mine[k % len(mine)]].append(t)
+    faults = scenario.faults
+    return {name: (cell_of[name], PersonParams(
+        visits=tuple(visits[name]), gated=True, rate_per_step=scenario.people.rate_per_step,
+        long_block_prob=faults.active("long_block_prob"),
+        intrude_target_prob=faults.active("intrude_target_prob"))) for name in names}
+
+
+def worker_params(scenario: Scenario, duration: float) -> WorkerParams:
+    """The worker's break schedule for an episode of `duration` seconds, from ``[worker]``."""
+    w = scenario.worker
+    return WorkerParams(breaks=tuple((b.start, b.duration) for b in w.breaks),
+                        random_breaks=w.random_breaks,
+                        random_break_duration=w.random_break_duration, horizon=duration)
 
 
 class _People:
-    """Obstacle people crossing the corridor, gated by spec steps so Φd1/Φd2 hold.
+    """Glue between the people's pure gated schedules (``hri_sim.humans``) and the world.
 
-    A crossing into cell j starts at the beginning of a spec step in which the robot is neither
-    in j nor commanded to j and no one is in j; the person walks in (1 m/s), stands in j at the
-    next boundary, and leaves at the start of the following step (Φd2). Faults may make a
-    person stay a second step, or walk into the robot's target cell.
+    Holds each person's schedule, state and generator; at a spec-step boundary applies
+    :meth:`PersonSchedule.on_step_boundary` (with the robot's cell and target, and whether
+    someone else is in the person's cell) and emits the crossings that start; each control
+    tick steps the schedules and moves the mocap figures that moved.
     """
 
     def __init__(self, scenario: Scenario, world: Any, rng: np.random.Generator,
                  emit: Any) -> None:
-        layout = scenario.cell
         self.world, self.emit = world, emit
-        cells = layout.corridor_cells or ()
-        names = list(layout.people or ()) if cells else []
-        *own, self.rng = rng.spawn(len(names) + 1)  # one generator per person, one for faults
-        self.people: list[_Person] = []
-        for k, name in enumerate(names):
-            home = tuple(layout.home_park_xy(name))
-            cell = cells[k % len(cells)]
-            self.people.append(_Person(name, home, cell, home, home, own[k]))  # type: ignore[arg-type]
-        self.pending = [(c.time, c.cell) for c in scenario.people.crossings]
-        self.rate = scenario.people.rate_per_step
-        self.cells = cells
-        self.long_block = scenario.faults.active("long_block_prob")
-        self.intrude = scenario.faults.active("intrude_target_prob")
-        self.moving: list[_Person] = []
+        params = person_params(scenario)
+        rngs = rng.spawn(len(params))  # one generator per person
+        self.names = list(params)
+        self.schedules = [PersonSchedule.for_layout(scenario.cell, name, p, cell=cell)
+                          for name, (cell, p) in params.items()]
+        self.rngs = list(rngs)
+        self.states = [s.initial(r) for s, r in zip(self.schedules, self.rngs, strict=True)]
 
-    def _free(self, cell: int) -> _Person | None:
-        if any(p.cell == cell and p.phase != "parked" for p in self.people):
-            return None
-        return next((p for p in self.people if p.cell == cell and p.phase == "parked"), None)
+    def _occupied(self, k: int) -> bool:
+        cell = self.schedules[k].cell
+        return any(s.cell == cell and st.phase is not Phase.AWAY
+                   for j, (s, st) in enumerate(zip(self.schedules, self.states, strict=True))
+                   if j != k)
 
-    def _enter(self, p: _Person, steps: int, why: str) -> None:
-        x, _ = self.world.station_xy(p.cell)
-        p.phase, p.steps_left = "entering", steps
-        p.target = (x, self.world.station_xy(p.cell)[1] + _STAND_OFFSET)
-        self.moving.append(p)
-        self.emit("people", f"{p.name} walks into cell {p.cell} ({why})", "info")
-
-    def on_step_begin(self, rs: int, go: int, now: float) -> None:
+    def on_step_begin(self, rs: int, go: int) -> None:
         """Starts and ends crossings at the beginning of a spec step."""
-        for p in self.people:
-            if p.phase in ("entering", "standing"):
-                p.steps_left -= 1
-                if p.steps_left <= 0:
-                    p.phase, p.target = "leaving", p.home
-                    if p not in self.moving:
-                        self.moving.append(p)
-        wanted: list[tuple[int, str]] = []
-        keep = []
-        for t, cell in self.pending:
-            if t <= now + 1e-9:
-                wanted.append((cell, "scheduled"))
-            keep.append((t, cell))
-        for cell in self.cells:  # one draw per cell and step, whatever happens
-            rng = next((p.rng for p in self.people if p.cell == cell), None)
-            if self.rate > 0 and rng is not None and rng.random() < self.rate:
-                wanted.append((cell, "random"))
-        started: set[int] = set()
-        for cell, why in wanted:
-            if cell in started or cell in (rs, go):
-                continue
-            p = self._free(cell)
-            if p is None:
-                continue
-            steps = 2 if (self.long_block > 0 and p.rng.random() < self.long_block) else 1
-            self._enter(p, steps, why + (", stays 2 steps: fault" if steps > 1 else ""))
-            started.add(cell)
-            if why == "scheduled":
-                keep.remove(next(k for k in keep if k[1] == cell and k[0] <= now + 1e-9))
-        self.pending = keep
-        if self.intrude > 0 and go in self.cells and go != rs and self.rng.random() < self.intrude:
-            p = self._free(go)
-            if p is not None:
-                self._enter(p, 1, "into the robot's target cell: fault")
+        for k, sched in enumerate(self.schedules):
+            old = self.states[k]
+            new = sched.on_step_boundary(old, self.rngs[k], robot_cell=rs, robot_target=go,
+                                         cell_occupied=self._occupied(k))
+            self.states[k] = new
+            if old.phase is Phase.AWAY and new.phase is Phase.WALKING_IN:
+                self.emit("people", f"{self.names[k]} walks into cell {sched.cell} "
+                          f"({new.reason})", "info")
 
     def tick(self, dt: float) -> None:
-        """Moves walking people toward their targets (mocap poses)."""
-        if not self.moving:
-            return
-        still = []
-        for p in self.moving:
-            dx, dy = p.target[0] - p.xy[0], p.target[1] - p.xy[1]
-            d = math.hypot(dx, dy)
-            step = _WALK_SPEED * dt
-            if d <= step:
-                p.xy = p.target
-                p.phase = "standing" if p.phase == "entering" else "parked"
-            else:
-                p.xy = (p.xy[0] + dx / d * step, p.xy[1] + dy / d * step)
-                still.append(p)
-            yaw = math.atan2(dy, dx) if d > 1e-9 else 0.0
-            self.world.set_person_pose(p.name, p.xy[0], p.xy[1], yaw)
-        self.moving = still
-
-
-# --------------------------------------------------------------------------- worker breaks
-
-
-def _breaks(scenario: Scenario, duration: float, rng: np.random.Generator
-            ) -> tuple[tuple[float, float], ...]:
-    """The worker's absences as (start, end) intervals: scripted plus random ones."""
-    out = [(b.start, b.start + b.duration) for b in scenario.worker.breaks]
-    lo, hi = scenario.worker.random_break_duration
-    for _ in range(scenario.worker.random_breaks):
-        length = float(rng.uniform(lo, hi)) if hi > lo else lo
-        latest = max(60.0, duration - length - 60.0)
-        start = float(rng.uniform(60.0, latest)) if latest > 60.0 else 60.0
-        out.append((start, start + length))
-    return tuple(sorted(out))
+        """Steps every schedule by `dt`; moves the figures that moved (mocap poses)."""
+        for k, sched in enumerate(self.schedules):
+            old = self.states[k]
+            new = sched.step(old, dt, self.rngs[k])
+            self.states[k] = new
+            if new.x != old.x or new.y != old.y:
+                self.world.set_person_pose(self.names[k], new.x, new.y, new.yaw)
 
 
 # --------------------------------------------------------------------------- the episode
@@ -398,7 +366,9 @@ class Episode:
         )
         self.r_backlog, self.r_dropoff = r_backlog, r_dropoff
         self.backlog: BacklogState = self.backlog_params.initial(r_backlog)
-        self.breaks = _breaks(scenario, self.duration, r_breaks)
+        self.worker_schedule = WorkerSchedule(worker_params(scenario, self.duration))
+        self.r_breaks = r_breaks
+        self.worker_state: WorkerState = self.worker_schedule.initial(r_breaks)
         self.people = _People(scenario, self.world, r_people, self._emit)
         self.boxes = propositions.CellBoxes.from_stations(
             [self.world.station_xy(j) for j in range(self.params.positions + 1)],
@@ -445,9 +415,6 @@ class Episode:
         p = self.scenario.faults.active("double_failure_prob")
         return p > 0 and self.r_dropoff.random() < p
 
-    def _worker_should_be_present(self, t: float) -> bool:
-        return not any(a <= t < b for a, b in self.breaks)
-
     def _observe(self, result: Any) -> dict[str, int | bool]:
         """The spec inputs now (percepts -> propositions)."""
         p = propositions.percepts(
@@ -492,7 +459,7 @@ class Episode:
         plan = self.executive.begin(state, int(state["Go"]))
         if plan.try_number:
             self.tries += 1
-        self.people.on_step_begin(int(state["RS"]), int(state["Go"]), t)
+        self.people.on_step_begin(int(state["RS"]), int(state["Go"]))
         record = SpecStepRecord(
             step=self.step_index, time=t, inputs=dict(inputs),
             outputs={k: int(v) for k, v in outputs.items()},
@@ -533,8 +500,8 @@ class Episode:
 
     def _tick_world(self, dt: float) -> None:
         """Humans, backlog and physics for one control tick."""
-        t = self.world.time
-        present = self._worker_should_be_present(t)
+        present = self.worker_state.present
+        self.worker_state = self.worker_schedule.step(self.worker_state, dt, self.r_breaks)
         if present != self._worker_present:
             self._worker_present = present
             self._worker_leaves_or_returns(present)

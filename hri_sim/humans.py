@@ -162,6 +162,12 @@ class PersonState:
         return self.phase is Phase.STANDING
 
 
+def _at(state: PersonState, t: float) -> PersonState:
+    """`state` at time `t`, otherwise unchanged (built positionally: the per-tick hot path)."""
+    return PersonState(t, state.phase, state.x, state.y, state.yaw, state.timer, state.visit,
+                       state.steps_left, state.reason)
+
+
 @dataclass(frozen=True)
 class PersonSchedule:
     """One obstacle person: walks from a parking spot into a corridor cell, stands, leaves.
@@ -242,7 +248,7 @@ class PersonSchedule:
         phase = state.phase
         if phase is Phase.AWAY or phase is Phase.STANDING:
             if self.params.gated:
-                return replace(state, t=t)
+                return _at(state, t)
             return self._timed(state, t, dt, blocked)
         return self._walk(state, t, dt, rng)
 

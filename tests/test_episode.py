@@ -244,3 +244,83 @@ def test_cli_run_rejects_broken_input(tmp_path: Path, capsys: pytest.CaptureFixt
     rc = main(["run", str(ROOT / "scenarios/paper_bl30.toml"), "--duration", "1", "--rrd",
                str(tmp_path / "x.rrd")])
     assert rc == 2 and "--rrd needs hri_sim.recorder" in capsys.readouterr().err
+
+
+def test_person_and_worker_params_map_the_scenario() -> None:
+    from hri_sim.episode import person_params, worker_params
+
+    sc = scenario("paper_bl40_break")
+    people = person_params(sc)
+    assert {n: (c, p.visits) for n, (c, p) in people.items()} == {
+        "person_1": (1, (40.0, 420.0, 1420.0)), "person_2": (2, (130.0, 610.0, 1100.0))}
+    assert all(p.gated and p.long_block_prob == 0 == p.intrude_target_prob
+               for _, p in people.values())
+    assert worker_params(sc, 1800.0).breaks == ((780.0, 180.0),)
+    shared = loads("[cell]\npeople = ['a', 'b', 'c']\n[people]\nrate_per_step = 0.1\n"
+                   "crossings = [{cell = 1, time = 5.0}, {cell = 1, time = 9.0}, "
+                   "{cell = 1, time = 7.0}]\n[faults]\nenabled = true\nlong_block_prob = 0.2\n",
+                   "shared.toml")
+    people = person_params(shared)
+    assert {n: (c, p.visits) for n, (c, p) in people.items()} == {
+        "a": (1, (5.0, 9.0)), "b": (2, ()), "c": (1, (7.0,))}  # cell 1's crossings in turn
+    assert all(p.rate_per_step == 0.1 and p.long_block_prob == 0.2 for _, p in people.values())
+    w = worker_params(load(ROOT / "scenarios" / "randomized.toml"), 600.0)
+    assert (w.random_breaks, w.random_break_duration, w.horizon) == (1, (60.0, 180.0), 600.0)
+
+
+class Humans:
+    """Observer: every person's floor position and the worker's presence after each tick."""
+
+    def __init__(self) -> None:
+        self.ticks: list[tuple[dict[str, tuple[float, float]], bool]] = []
+
+    def on_physics(self, world: Any, t: float) -> None:
+        pos = {n: tuple(float(v) for v in world.person_position(n)[:2]) for n in world.people()}
+        self.ticks.append((pos, bool(world.worker_present)))
+
+
+def test_people_and_worker_are_the_pure_schedules() -> None:
+    """Replaying hri_sim.humans with the episode's seeds and robot moves gives its people."""
+    from hri_sim.episode import person_params, worker_params
+    from hri_sim.humans import PersonSchedule, Phase, WorkerSchedule
+
+    sc = loads("[worker]\ninitial_backlog_percent = 40.0\nrandom_breaks = 1\n"
+               "random_break_duration = [20.0, 40.0]\n[people]\nrate_per_step = 0.3\n"
+               "crossings = [{cell = 1, time = 30.0}, {cell = 2, time = 30.0}]\n",
+               "humans.toml")
+    duration, seed = 160.0, 2
+    seen, tape = Humans(), Tape()
+    run_episode(sc, seed=seed, duration=duration, observers=[seen, tape])
+    _, r_people, r_breaks, _, _ = np.random.default_rng(seed).spawn(5)  # the documented order
+    params = person_params(sc)
+    rngs = r_people.spawn(len(params))
+    scheds = [PersonSchedule.for_layout(sc.cell, n, p, cell=c) for n, (c, p) in params.items()]
+    states = [s.initial(r) for s, r in zip(scheds, rngs, strict=True)]
+    worker = WorkerSchedule(worker_params(sc, duration))
+    w = worker.initial(r_breaks)
+    dt = sc.timing.control_dt
+    times = [r.time for r in tape.records] + [duration]
+    expected, starts = [], 0
+    for rec, t_next in zip(tape.records, times[1:], strict=True):
+        for k, s in enumerate(scheds):
+            occupied = any(o.cell == s.cell and st.phase is not Phase.AWAY
+                           for j, (o, st) in enumerate(zip(scheds, states, strict=True)) if j != k)
+            new = s.on_step_boundary(states[k], rngs[k], robot_cell=int(rec.inputs["RS"]),
+                                     robot_target=int(rec.outputs["Go"]), cell_occupied=occupied)
+            starts += states[k].phase is Phase.AWAY and new.phase is Phase.WALKING_IN
+            states[k] = new
+        for _ in range(round((t_next - rec.time) / dt)):
+            present = w.present
+            w = worker.step(w, dt, r_breaks)
+            states = [s.step(st, dt, r) for s, st, r in zip(scheds, states, rngs, strict=True)]
+            expected.append(({n: (st.x, st.y) for n, st in zip(params, states, strict=True)},
+                             present))
+    assert len(expected) == len(seen.ticks) == round(duration / dt)
+    for (want, present), (got, got_present) in zip(expected, seen.ticks, strict=True):
+        assert present == got_present
+        for name in params:
+            assert got[name] == pytest.approx(want[name], abs=1e-9)
+    crossings = [t for k, t, _ in tape.events if k == "people" and "walks into" in t]
+    assert len(crossings) == starts >= 3
+    assert not all(p for _, p in expected) and any(p for _, p in expected)  # a break happened
+    assert any(r.inputs["O1"] for r in tape.records) and any(r.inputs["O2"] for r in tape.records)

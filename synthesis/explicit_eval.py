@@ -110,20 +110,24 @@ class _Emitter:
             return _kids(n)
 
         code: dict[int, tuple[str, int]] = {}
-        work: list[tuple[Expr, bool]] = [(root, False)]
+        pending: dict[int, tuple[Expr, ...]] = {}
+        work: list[Expr] = [root]
         while work:
-            n, ready = work.pop()
+            n = work[-1]
             k = id(n)
             if k in code:
+                work.pop()
                 continue
             if k in self._names:
                 code[k] = (self._names[k], 0)
+                work.pop()
                 continue
-            parts = units(n)
-            if not ready:
-                work.append((n, True))
-                work.extend((p, False) for p in parts if id(p) not in code)
+            parts = pending.get(k)
+            if parts is None:
+                pending[k] = parts = units(n)
+                work.extend(p for p in parts if id(p) not in code)
                 continue
+            work.pop()
             src, depth = _render(n, [code[id(p)] for p in parts])
             if depth > _MAX_DEPTH or (refs[k] > 1 and depth > 0):
                 src, depth = self._temp(n, src), 0
@@ -329,7 +333,8 @@ def conjoin(exprs: Sequence[Expr]) -> Expr:
 
 # --------------------------------------------------------------------------- formatting
 
-_PREC = {"<->": 1, "->": 2, "|": 3, "^": 3, "&": 4}
+_PREC = {"<->": 1, "->": 2, "^": 3, "|": 4, "&": 5}
+"""Binding strength of the connectives, as in the structured-format parser."""
 _CMP_PREC, _ADD_PREC, _NOT_PREC, _ATOM_PREC = 6, 7, 9, 10
 
 

@@ -258,7 +258,7 @@ def test_enumerator_on_clauses_with_a_fixed_context() -> None:
 def test_variable_order_completes_clauses_early() -> None:
     v = {x.name: x for x in VARS}
     order = variable_order(VARS, [{"x", "y"}, {"a"}, {"y"}])
-    assert [x.name for x in order][:2] == ["a", "y"]  # a completes one of 2 values; y 1 of 7
+    assert [x.name for x in order] == ["y", "a", "x", "b"]  # y: completes one, read by two
     assert variable_order(VARS, []) == list(VARS)
     assert variable_order([v["x"]], [set()]) == [v["x"]]
 

@@ -8,9 +8,9 @@ each input with its outputs; the :class:`~hri_sim.monitors.Monitor` checks every
 Speed comes from caching, since the game is finite:
 
 * States (full valuations) are interned to integer ids once.
-* The legal next inputs of a state are enumerated once, by a backtracking search over the
-  primed inputs that checks each ENV_TRANS clause as soon as the variables it reads are set
-  (variables ordered greedily, most constrained first), and cached per state.
+* The legal next inputs of a state are enumerated once, by the backtracking search of
+  :class:`synthesis.explicit_eval.Enumerator` over the primed inputs (each ENV_TRANS clause is
+  checked as soon as the variables it reads are set), and cached per state.
 * A *node* is a pair (controller memory, state); for every node and every legal environment
   choice the controller's answer and the monitor's verdict on that edge are computed once.
   After warm-up an episode step is a random index and two list look-ups.

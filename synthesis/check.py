@@ -2,7 +2,8 @@
 
 A strategy is a finite Mealy machine: nodes carrying a full valuation of the spec's variables,
 successor lists and a set of initial nodes. It is checked against the spec by explicit
-evaluation of the formulas (compiled to Python functions), never by the symbolic solver:
+evaluation of the formulas (compiled to Python functions by :mod:`synthesis.explicit_eval`), never
+by the symbolic solver:
 
 1. *initial coverage*: every input valuation satisfying ENV_INIT (default semantics) has an
    initial node with those inputs, and every initial node whose inputs satisfy ENV_INIT satisfies

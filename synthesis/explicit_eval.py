@@ -441,7 +441,7 @@ class Enumerator:
         for e, used in zip(exprs, uses, strict=True):
             levels[max((index[n] + 1 for n in used), default=0)].append(e)
         self._checks = [compile_clauses(lv) if lv else None for lv in levels]
-        self._vars = [(v.name, tuple(v.values())) for v in order]
+        self._vars = [(v.name, tuple(v.values()), v.size) for v in order]
         self._primed = primed
         self.names: tuple[str, ...] = tuple(v.name for v in variables)
         """The assigned variables, in declaration order (the order of :meth:`rows`)."""
@@ -464,8 +464,8 @@ class Enumerator:
         else:
             assign = dict(cur)
             c_view, n_view = assign, fixed
-        checks, variables = self._checks, self._vars
-        if checks[0] is not None and checks[0](c_view, n_view) >= 0:
+        first, after, variables = self._checks[0], self._checks[1:], self._vars
+        if first is not None and first(c_view, n_view) >= 0:
             return
         depth = len(variables)
         pos = [0] * depth
@@ -475,14 +475,15 @@ class Enumerator:
                 yield assign
                 k -= 1
                 continue
-            name, values = variables[k]
-            if pos[k] == len(values):
+            name, values, size = variables[k]
+            i = pos[k]
+            if i == size:
                 pos[k] = 0
                 k -= 1
                 continue
-            assign[name] = values[pos[k]]
-            pos[k] += 1
-            chk = checks[k + 1]
+            assign[name] = values[i]
+            pos[k] = i + 1
+            chk = after[k]
             if chk is None or chk(c_view, n_view) < 0:
                 k += 1
 

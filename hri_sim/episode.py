@@ -308,10 +308,10 @@ class _People:
 
     def tick(self, dt: float) -> None:
         """Steps every schedule by `dt`; moves the figures that moved (mocap poses)."""
-        for k, sched in enumerate(self.schedules):
-            old = self.states[k]
-            new = sched.step(old, dt, self.rngs[k])
-            self.states[k] = new
+        states = self.states
+        for k, (sched, old, rng) in enumerate(zip(self.schedules, states, self.rngs,
+                                                  strict=True)):
+            new = states[k] = sched.step(old, dt, rng)
             if new.x != old.x or new.y != old.y:
                 self.world.set_person_pose(self.names[k], new.x, new.y, new.yaw)
 
@@ -350,6 +350,8 @@ class Episode:
         self.world = World(scenario.cell, timestep=timing.physics_dt)
         self.substeps = timing.substeps
         self.observer_every = max(1, round(timing.observer_dt / timing.control_dt))
+        self._on_physics = [f for o in self.observers
+                            if (f := getattr(o, "on_physics", None)) is not None]
         lo, hi = scenario.worker.initial_backlog_percent
         init_percent = float(r_init.uniform(lo, hi)) if hi > lo else lo
         init_units = self.params.percent_to_units(init_percent)
@@ -515,11 +517,9 @@ class Episode:
         self.world.step(self.substeps)
         self.physics_steps += self.substeps
         self.ticks += 1
-        if self.ticks % self.observer_every == 0:
-            for o in self.observers:
-                f = getattr(o, "on_physics", None)
-                if f is not None:
-                    f(self.world, self.world.time)
+        if self._on_physics and self.ticks % self.observer_every == 0:
+            for f in self._on_physics:
+                f(self.world, self.world.time)
 
     def _worker_leaves_or_returns(self, present: bool) -> None:
         """The worker leaves (putting her completed work down) or returns (picking it up)."""

@@ -162,12 +162,6 @@ class PersonState:
         return self.phase is Phase.STANDING
 
 
-def _at(state: PersonState, t: float) -> PersonState:
-    """`state` at time `t`, otherwise unchanged (built positionally: the per-tick hot path)."""
-    return PersonState(t, state.phase, state.x, state.y, state.yaw, state.timer, state.visit,
-                       state.steps_left, state.reason)
-
-
 @dataclass(frozen=True)
 class PersonSchedule:
     """One obstacle person: walks from a parking spot into a corridor cell, stands, leaves.
@@ -247,8 +241,9 @@ class PersonSchedule:
         t = state.t + dt
         phase = state.phase
         if phase is Phase.AWAY or phase is Phase.STANDING:
-            if self.params.gated:
-                return _at(state, t)
+            if self.params.gated:  # idle between boundaries: only the time moves (hot path)
+                return PersonState(t, phase, state.x, state.y, state.yaw, state.timer,
+                                   state.visit, state.steps_left, state.reason)
             return self._timed(state, t, dt, blocked)
         return self._walk(state, t, dt, rng)
 
@@ -431,8 +426,13 @@ class WorkerSchedule:
     params: WorkerParams
 
     def _away(self, t: float, drawn: tuple[tuple[float, float], ...]) -> bool:
-        return (any(s <= t < s + d for s, d in self.params.breaks)
-                or any(a <= t < b for a, b in drawn))
+        for s, d in self.params.breaks:  # plain loops: called every control tick
+            if s <= t < s + d:
+                return True
+        for a, b in drawn:
+            if a <= t < b:
+                return True
+        return False
 
     def _draw_next(self, t: float, rng: np.random.Generator) -> float:
         rate = self.params.break_rate_per_hour

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from hri_sim.task_spec import WorkCellParams, analyze, generate
-from synthesis.check import Enumerator
+from synthesis.explicit_eval import Enumerator
 from synthesis.spec import Spec
 
 __all__ = [

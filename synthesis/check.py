@@ -36,16 +36,13 @@ from synthesis.explicit_eval import (
     compile_clauses,
     compile_mask,
     legal_assignments,
+    range_clause,
+    with_ranges,
 )
 from synthesis.spec import (
     SLUGS_HEADER,
-    BinOp,
-    BoolConst,
     Clause,
-    Compare,
-    IntConst,
     Spec,
-    Var,
     Variable,
 )
 
@@ -92,36 +89,6 @@ class VerifyResult:
 
 
 # --------------------------------------------------------------------------- spec tables
-
-
-def _needs_range(v: Variable) -> bool:
-    return not v.is_bool and (v.size & (v.size - 1)) != 0
-
-
-def range_clause(v: Variable, primed: bool) -> Clause:
-    """Slugs' range constraint ``lo <= v <= hi`` (primed or not) as a labelled clause."""
-    ref = Var(v.name, primed)
-    expr = BinOp("&", Compare("<=", IntConst(v.lo), ref), Compare("<=", ref, IntConst(v.hi)))
-    mark = "'" if primed else ""
-    return Clause(expr, 0, f"range of {v.name}", f"{v.lo} <= {v.name}{mark} <= {v.hi}")
-
-
-def with_ranges(spec: Spec) -> dict[str, tuple[Clause, ...]]:
-    """The spec's sections (tulip names) with Slugs' range constraints added to the owner's.
-
-    Range constraints of integers whose range size is not a power of two go to the owner's INIT
-    (unprimed) and TRANS (primed) sections; empty LIVENESS sections become the single line TRUE.
-    """
-    env_r = [v for v in spec.env_vars if _needs_range(v)]
-    sys_r = [v for v in spec.sys_vars if _needs_range(v)]
-    return {
-        "env_init": (*spec.env_init, *(range_clause(v, False) for v in env_r)),
-        "sys_init": (*spec.sys_init, *(range_clause(v, False) for v in sys_r)),
-        "env_safety": (*spec.env_safety, *(range_clause(v, True) for v in env_r)),
-        "sys_safety": (*spec.sys_safety, *(range_clause(v, True) for v in sys_r)),
-        "env_prog": spec.env_prog or (Clause(BoolConst(True), 0, "no assumption", "TRUE"),),
-        "sys_prog": spec.sys_prog or (Clause(BoolConst(True), 0, "no goal", "TRUE"),),
-    }
 
 
 @dataclass(frozen=True)

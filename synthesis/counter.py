@@ -28,8 +28,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
-from synthesis.check import Enumerator, compile_mask, with_ranges
 from synthesis.encoding import BDD
+from synthesis.explicit_eval import Enumerator, compile_mask, with_ranges
 from synthesis.fixpoint import Solution, realizable, solve
 from synthesis.game import Game, compile_spec
 from synthesis.spec import Clause, Spec, evaluate

@@ -27,9 +27,9 @@ from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from synthesis.check import compile_clauses, range_clause, with_ranges
 from synthesis.encoding import BDD
 from synthesis.explicit import ExplicitStrategy
+from synthesis.explicit_eval import compile_clauses, range_clause, with_ranges
 from synthesis.fixpoint import Solution, realizable, solve
 from synthesis.game import Game, compile_spec
 from synthesis.spec import Clause, Expr, Spec, Variable

@@ -1,16 +1,17 @@
 """Command-line interface: ``hri-sim`` / ``python -m hri_sim``.
 
 Each subcommand lives in its own module ``hri_sim.cmd_<name>`` exposing
-``add_arguments(parser)`` and ``run(args) -> int`` (the exit code); this module only
-dispatches, importing only the selected subcommand: ``hri-sim analyze`` never loads MuJoCo.
+``add_arguments(parser)`` and ``run(args) -> int`` (the exit code). Dispatch is
+:func:`synthesis.cli.dispatch`, which imports only the selected subcommand: ``hri-sim analyze``
+never loads MuJoCo.
 """
 
 from __future__ import annotations
 
-import argparse
-import importlib
 import sys
 from collections.abc import Sequence
+
+from synthesis.cli import dispatch
 
 _COMMANDS: dict[str, str] = {
     "spec": "Write the work-delivery GR(1) game for a cell as a structured Slugs file.",
@@ -21,46 +22,11 @@ _COMMANDS: dict[str, str] = {
 }
 
 
-def _selected(argv: Sequence[str]) -> str | None:
-    """The subcommand named on the command line (first non-option word), if any."""
-    for word in argv:
-        if not word.startswith("-"):
-            return word if word in _COMMANDS else None
-    return None
-
-
-def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
-    """Returns the argument parser; only the selected subcommand's module is imported.
-
-    Args:
-        argv: The command line (without the program name), used to pick which subcommand's
-            options to load. With no subcommand only the overview is built.
-    """
-    parser = argparse.ArgumentParser(
-        prog="hri-sim",
-        description="Human-aware work-delivery cell: synthesis, physics episodes, campaigns.",
-    )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    chosen = _selected(argv)
-    for name, help_text in _COMMANDS.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
-        p.set_defaults(_module_name=f"hri_sim.cmd_{name}")
-        if name == chosen:
-            importlib.import_module(f"hri_sim.cmd_{name}").add_arguments(p)
-    return parser
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    """Runs the CLI and returns the process exit code."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser(argv)
-    args = parser.parse_args(argv)
-    try:
-        module = importlib.import_module(args._module_name)
-        return int(module.run(args))
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+    """Runs ``hri-sim`` and returns the process exit code."""
+    return dispatch("hri-sim",
+                    "Human-aware work-delivery cell: synthesis, physics episodes, campaigns.",
+                    "hri_sim", _COMMANDS, argv)
 
 
 if __name__ == "__main__":

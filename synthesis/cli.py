@@ -1,8 +1,9 @@
 """Command-line interface: ``gr1-synth`` / ``python -m synthesis``.
 
-Each subcommand lives in its own module ``synthesis.cmd_<name>`` exposing
+Each subcommand lives in its own module ``<package>.cmd_<name>`` exposing
 ``add_arguments(parser)`` and ``run(args) -> int`` (the exit code); this module only
 dispatches, importing only the selected subcommand so that start-up stays fast.
+:func:`dispatch` is generic and also serves ``hri-sim``.
 
 Exit codes shared by all subcommands: 0 success / realizable, 2 input error,
 3 unrealizable (or, for ``counter``, realizable), 4 strategy refuted by ``verify``.
@@ -12,8 +13,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 _COMMANDS: dict[str, str] = {
     "solve": "Decide realizability of one or more specs (structured Slugs or .slugsin).",
@@ -23,46 +25,58 @@ _COMMANDS: dict[str, str] = {
 }
 
 
-def _selected(argv: Sequence[str]) -> str | None:
+def _selected(argv: Sequence[str], commands: Mapping[str, str]) -> str | None:
     """The subcommand named on the command line (first non-option word), if any."""
     for word in argv:
         if not word.startswith("-"):
-            return word if word in _COMMANDS else None
+            return word if word in commands else None
     return None
 
 
-def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+def build_parser(prog: str, description: str, package: str, commands: Mapping[str, str],
+                 argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     """Returns the argument parser; only the selected subcommand's module is imported.
 
     Args:
+        prog: Program name shown in usage lines.
+        description: One-line description of the program.
+        package: Package holding the ``cmd_<name>`` modules.
+        commands: Subcommand name -> help text, in display order.
         argv: The command line (without the program name), used to pick which subcommand's
             options to load. With no subcommand only the overview is built.
     """
-    parser = argparse.ArgumentParser(
-        prog="gr1-synth",
-        description="GR(1) reactive synthesis over BDDs (Slugs-compatible).",
-    )
+    parser = argparse.ArgumentParser(prog=prog, description=description)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    chosen = _selected(argv)
-    for name, help_text in _COMMANDS.items():
+    chosen = _selected(argv, commands)
+    for name, help_text in commands.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        p.set_defaults(_module_name=f"synthesis.cmd_{name}")
+        p.set_defaults(_module_name=f"{package}.cmd_{name}")
         if name == chosen:
-            importlib.import_module(f"synthesis.cmd_{name}").add_arguments(p)
+            importlib.import_module(f"{package}.cmd_{name}").add_arguments(p)
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Runs the CLI and returns the process exit code."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser(argv)
-    args = parser.parse_args(argv)
+def dispatch(prog: str, description: str, package: str, commands: Mapping[str, str],
+             argv: Sequence[str] | None = None) -> int:
+    """Parses `argv` (default: ``sys.argv[1:]``), runs the subcommand, returns its exit code."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(prog, description, package, commands, args_list)
+    args = parser.parse_args(args_list)
     try:
         module = importlib.import_module(args._module_name)
         return int(module.run(args))
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `... | head`: the reader left; stop quietly, as Unix tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs ``gr1-synth`` and returns the process exit code."""
+    return dispatch("gr1-synth", "GR(1) reactive synthesis over BDDs (Slugs-compatible).",
+                    "synthesis", _COMMANDS, argv)
 
 
 if __name__ == "__main__":

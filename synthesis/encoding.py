@@ -37,6 +37,7 @@ from synthesis.spec import (
     Valuation,
     Var,
     Variable,
+    children,
 )
 
 __all__ = ["Encoding", "Term", "bit_count", "bit_names"]
@@ -240,7 +241,7 @@ class Encoding:
             hit = memo.get(id(e))
             if hit is not None and hit[0] is e:
                 continue
-            kids = _children(e)
+            kids = children(e)
             if expanded or not kids:
                 memo[id(e)] = (e, self._compile_node(e))
                 continue
@@ -373,13 +374,6 @@ class Encoding:
             lt = (~x & y) | (x.equiv(y) & lt)
         return lt
 
-
-def _children(e: Expr) -> tuple[Expr, ...]:
-    if isinstance(e, Not):
-        return (e.arg,)
-    if isinstance(e, BinOp | Compare | Add):
-        return (e.left, e.right)
-    return ()
 
 
 def _const_bits(value: int, width: int) -> tuple[bool, ...]:

@@ -53,6 +53,7 @@ from synthesis.spec import (
     Spec,
     Var,
     Variable,
+    children,
 )
 
 __all__ = [
@@ -894,13 +895,6 @@ def _fmt(e: Expr) -> str:
     raise ValueError(f"not a formula: {e!r}")
 
 
-def _children(e: Expr) -> tuple[Expr, ...]:
-    if isinstance(e, Not):
-        return (e.arg,)
-    if isinstance(e, BinOp | Compare | Add):
-        return (e.left, e.right)
-    return ()
-
 
 def _shared(e: Expr) -> tuple[set[int], bool]:
     """Ids of composite nodes reached more than once, and whether `e` is prefix-writable."""
@@ -915,7 +909,7 @@ def _shared(e: Expr) -> tuple[set[int], bool]:
         if isinstance(n, Not | BinOp | Compare | Add):
             count[id(n)] = count.get(id(n), 0) + 1
             if count[id(n)] == 1:
-                stack.extend(_children(n))
+                stack.extend(children(n))
     return {k for k, c in count.items() if c > 1}, prefix_ok
 
 
@@ -942,7 +936,7 @@ def _format_prefix_dag(e: Expr, shared: set[int]) -> str:
             continue
         if not children_done:
             stack.append((n, True))
-            stack.extend((c, False) for c in _children(n) if id(c) not in text)
+            stack.extend((c, False) for c in children(n) if id(c) not in text)
             continue
         t = _prefix_node(n, text)
         if id(n) in shared:

@@ -17,7 +17,7 @@ as in Slugs.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -37,6 +37,7 @@ __all__ = [
     "Valuation",
     "Var",
     "Variable",
+    "children",
     "evaluate",
     "primed_vars",
     "variables_of",
@@ -293,12 +294,13 @@ class Spec:
 # --------------------------------------------------------------------------- helpers
 
 
-def _children(e: Expr) -> Iterator[Expr]:
+def children(e: Expr) -> tuple[Expr, ...]:
+    """The direct subexpressions of `e` (operands), left to right."""
     if isinstance(e, Not):
-        yield e.arg
-    elif isinstance(e, BinOp | Compare | Add):
-        yield e.left
-        yield e.right
+        return (e.arg,)
+    if isinstance(e, BinOp | Compare | Add):
+        return (e.left, e.right)
+    return ()
 
 
 def variables_of(e: Expr) -> set[tuple[str, bool]]:
@@ -313,7 +315,7 @@ def variables_of(e: Expr) -> set[tuple[str, bool]]:
         seen.add(id(n))
         if isinstance(n, Var):
             out.add((n.name, n.primed))
-        stack.extend(_children(n))
+        stack.extend(children(n))
     return out
 
 

@@ -5,10 +5,12 @@ from __future__ import annotations
 import enum
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+
+from hri_sim.tables import from_table
 
 _EPS_UNITS = 1e-9  # tolerance (spec units) so that exact multiples of a unit quantize exactly
 
@@ -112,7 +114,7 @@ class BacklogParams:
         Raises:
             BacklogError: naming `where` and the offending key.
         """
-        return _from_mapping(cls, d, where, BacklogError)
+        return from_table(cls, d, where, BacklogError)
 
     @property
     def rate(self) -> float:
@@ -185,20 +187,3 @@ def _check(obj: Any, key: str, lo: float, hi: float, *, lo_open: bool = False) -
         raise BacklogError(f"{type(obj).__name__}: key '{key}': must be a number in {bound}, "
                            f"got {v!r}")
 
-
-def _from_mapping(cls: type, d: Mapping[str, Any], where: str, error: type[ValueError]) -> Any:
-    """Shared TOML-table constructor: unknown keys and bad values raise `error` naming `where`."""
-    if not isinstance(d, Mapping):
-        raise error(f"{where}: must be a table, got {type(d).__name__}")
-    known = sorted(f.name for f in fields(cls))
-    unknown = sorted(set(d) - set(known))
-    if unknown:
-        raise error(f"{where}: unknown key '{unknown[0]}' (known: {known})")
-    kwargs = {k: (tuple(tuple(x) if isinstance(x, list) else x for x in v)
-                  if isinstance(v, list) else v) for k, v in d.items()}
-    try:
-        return cls(**kwargs)
-    except error as e:
-        raise error(f"{where}: {str(e).split(': ', 1)[1]}") from None
-    except TypeError as e:
-        raise error(f"{where}: {e}") from None

@@ -5,12 +5,13 @@ from __future__ import annotations
 import enum
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from hri_sim.layout import CellLayout
+from hri_sim.tables import from_table
 
 
 class ScheduleError(ValueError):
@@ -24,21 +25,6 @@ def _number(obj: Any, key: str, lo: float, *, strict: bool = False) -> None:
         rel = ">" if strict else ">="
         raise ScheduleError(f"{type(obj).__name__}: key '{key}': must be a number {rel} {lo}, "
                             f"got {v!r}")
-
-
-def _from_mapping(cls: type, d: Mapping[str, Any], where: str) -> Any:
-    if not isinstance(d, Mapping):
-        raise ScheduleError(f"{where}: must be a table, got {type(d).__name__}")
-    known = sorted(f.name for f in fields(cls))
-    unknown = sorted(set(d) - set(known))
-    if unknown:
-        raise ScheduleError(f"{where}: unknown key '{unknown[0]}' (known: {known})")
-    kwargs = {k: tuple(tuple(x) if isinstance(x, list) else x for x in v)
-              if isinstance(v, list) else v for k, v in d.items()}
-    try:
-        return cls(**kwargs)
-    except ScheduleError as e:
-        raise ScheduleError(f"{where}: {str(e).split(': ', 1)[1]}") from None
 
 
 # ---- obstacle people ---------------------------------------------------------------------------
@@ -116,7 +102,7 @@ class PersonParams:
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any], where: str = "[people]") -> PersonParams:
         """Builds parameters from a TOML table; errors name `where` and the key."""
-        return _from_mapping(cls, d, where)
+        return from_table(cls, d, where, ScheduleError)
 
 
 _GATED_KEYS = ("rate_per_step", "long_block_prob", "intrude_target_prob")
@@ -396,7 +382,7 @@ class WorkerParams:
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any], where: str = "[worker]") -> WorkerParams:
         """Builds parameters from a TOML table; errors name `where` and the key."""
-        return _from_mapping(cls, d, where)
+        return from_table(cls, d, where, ScheduleError)
 
 
 @dataclass(frozen=True)

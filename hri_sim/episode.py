@@ -548,7 +548,7 @@ class Episode:
         counts = self.skills.counts
         return EpisodeSummary(
             scenario=self.scenario.name, seed=self.seed, controller=controller,
-            sim_seconds=self.world.time,
+            sim_seconds=round(self.world.time, 6),  # MuJoCo accumulates float error
             wall_seconds=_time.perf_counter() - getattr(self, "_wall0", _time.perf_counter()),
             physics_steps=self.physics_steps, spec_steps=max(0, len(self.records) - 1),
             deliveries=counts["deliveries"], pickups=counts["pickups"],
@@ -560,7 +560,7 @@ class Episode:
             assumption_violations=tuple(v.to_dict() for v in violations
                                         if v.kind == "assumption"),
             fallback_steps=sum(1 for r in self.records if r.mode == "fallback"),
-            worker_away_seconds=self.worker_away,
+            worker_away_seconds=round(self.worker_away, 6),
             backlog_bounds_percent=(100.0 * self.params.bl_min_exclusive / self.params.levels,
                                     100.0 * self.params.bl_max / self.params.levels),
             trace=tuple(r.to_dict() for r in self.records),

@@ -29,7 +29,8 @@ ITEMS = "world/items"  # deliverables and completed work
 STATIONS = "world/stations"  # the spec's positions 0..N as labelled floor markers
 LASER = f"{ROBOT}/laser_scan"  # laser hits, world frame
 HEAD_CAMERA = "camera/head"
-BACKLOG = "plots/backlog"  # backlog in percent
+BACKLOG = "plots/backlog"  # backlog in percent seen at each spec step (drawn as points)
+BACKLOG_LEVEL = "plots/backlog/level"  # the backlog between spec steps, jumps at deliveries
 BACKLOG_LOWER = "plots/backlog/lower_bound"
 BACKLOG_UPPER = "plots/backlog/upper_bound"
 STATE = "plots/state"  # one child per spec variable: plots/state/RS, plots/state/Go, ...
@@ -55,6 +56,18 @@ _GEOM_KINDS = {0: "plane", 2: "sphere", 3: "capsule", 4: "ellipsoid", 5: "cylind
                7: "mesh"}
 _PLANE_HALF_EXTENT = 5.0  # metres, drawn for infinite planes (MuJoCo size 0)
 _PLANE_THICKNESS = 0.001  # metres (half thickness of the drawn plane slab)
+_TEXTURED_RGB = (0.62, 0.62, 0.62)  # neutral grey for textured geoms (textures are not drawn)
+_FLOOR_MARGIN = 1.0  # metres of floor drawn around the cell's bounding box
+_HIDDEN_BELOW = -1.0  # metres: bodies below this height are parked (absent) and drawn hidden
+_EYE_ELEVATION = np.radians(28.0)  # default 3D eye: angle above the horizontal
+_EYE_DISTANCE = 1.0  # default 3D eye: distance to the target per metre of the cell's span
+_EYE_TARGET_HEIGHT = 0.25  # default 3D eye: target height as a fraction of the cell's height
+_JUMP_SECONDS = 1e-3  # the backlog line's hold-then-jump at a delivery spans this long
+
+# Spec variables drawn in the integer-state plot; every other /plots/state series (O_j, S, c,
+# HF, worker presence) is a 0/1 signal and goes to the signals plot. BL has the backlog plot.
+_INTEGER_STATE = ("RS", "Go", "tries")
+_BACKLOG_STATE = "BL"
 
 _EPS = 1e-9  # seconds, tolerance of the sampling schedule
 
@@ -75,9 +88,12 @@ class GeomShape:
         size: MuJoCo ``geom_size`` (3 floats, metres; meaning depends on ``kind``).
         pos: Position in the body frame (3 floats, metres).
         quat: Orientation in the body frame, MuJoCo order (w, x, y, z).
-        rgba: Colour, 4 floats in [0, 1] (the material's colour when the geom has one).
+        rgba: Colour, 4 floats in [0, 1]: the material's colour when the geom has one, a
+            neutral grey (with the material's alpha) when that material is textured.
         vertices: Mesh vertices (n, 3) in the geom frame, only for ``mesh``.
         faces: Mesh triangles (m, 3) as vertex indices, only for ``mesh``.
+        aabb: Bounding box in the geom frame, MuJoCo ``geom_aabb``: centre (3) then half sizes
+            (3), metres; None when the model has no ``geom_aabb``.
     """
 
     name: str
@@ -89,15 +105,16 @@ class GeomShape:
     rgba: tuple[float, float, float, float]
     vertices: np.ndarray | None = None
     faces: np.ndarray | None = None
+    aabb: tuple[float, ...] | None = None
 
 
 def model_geometry(model: Any, groups: Sequence[int] = (0, 1, 2)) -> list[GeomShape]:
     """Describes every visible geom of a MuJoCo model.
 
     Works on any ``mujoco.MjModel``: only ``geom_*``, ``mat_rgba``, ``mesh_*`` and names are
-    read. Geoms whose group is not in ``groups`` (MuJoCo's viewer shows groups 0-2 by default;
-    collision-only geoms usually sit in group 3) or whose alpha is 0 are left out, as are
-    height fields and SDFs.
+    read (textured materials are drawn a neutral grey). Geoms whose group is not in ``groups``
+    (MuJoCo's viewer shows groups 0-2 by default; collision-only geoms usually sit in group 3)
+    or whose alpha is 0 are left out, as are height fields and SDFs.
 
     Args:
         model: A ``mujoco.MjModel``.
@@ -112,8 +129,11 @@ def model_geometry(model: Any, groups: Sequence[int] = (0, 1, 2)) -> list[GeomSh
         if kind is None or int(model.geom_group[g]) not in groups:
             continue
         rgba = model.geom_rgba[g]
-        if int(model.geom_matid[g]) >= 0:
-            rgba = model.mat_rgba[int(model.geom_matid[g])]
+        mat = int(model.geom_matid[g])
+        if mat >= 0:
+            rgba = model.mat_rgba[mat]
+            if np.any(np.asarray(model.mat_texid[mat]) >= 0):
+                rgba = (*_TEXTURED_RGB, float(rgba[3]))
         if float(rgba[3]) <= 0.0:
             continue
         vertices = faces = None
@@ -126,8 +146,108 @@ def model_geometry(model: Any, groups: Sequence[int] = (0, 1, 2)) -> list[GeomSh
         shapes.append(GeomShape(
             name=_name(model, "geom", g), body=_name(model, "body", int(model.geom_bodyid[g])),
             kind=kind, size=_floats(model.geom_size[g]), pos=_floats(model.geom_pos[g]),
-            quat=_floats(model.geom_quat[g]), rgba=_floats(rgba), vertices=vertices, faces=faces))
+            quat=_floats(model.geom_quat[g]), rgba=_floats(rgba), vertices=vertices, faces=faces,
+            aabb=_floats(model.geom_aabb[g]) if hasattr(model, "geom_aabb") else None))
     return shapes
+
+
+BodyPoses = Mapping[str, tuple[np.ndarray, np.ndarray]]
+"""Body name -> (world position (3), world orientation wxyz (4))."""
+
+
+def scene_bounds(shapes: Sequence[GeomShape], poses: BodyPoses
+                 ) -> tuple[np.ndarray, np.ndarray] | None:
+    """World-frame bounding box (lo, hi) of the shapes, planes and parked bodies left out.
+
+    Each geom's box is MuJoCo's ``geom_aabb`` turned into world axes with its body's pose.
+    Bodies below ``_HIDDEN_BELOW`` (absent people parked under the floor) do not count.
+
+    Args:
+        shapes: Shapes from ``model_geometry``.
+        poses: World pose of each body the shapes hang from.
+
+    Returns:
+        (lo, hi), each (3,), metres; None when no shape qualifies.
+    """
+    boxes = []
+    for s in shapes:
+        if s.kind == "plane" or s.aabb is None or s.body not in poses:
+            continue
+        pos, quat = poses[s.body]
+        if float(pos[2]) < _HIDDEN_BELOW:
+            continue
+        rot_b = _matrix(quat)
+        rot = rot_b @ _matrix(s.quat)
+        centre = np.asarray(pos) + rot_b @ np.array(s.pos) + rot @ np.array(s.aabb[:3])
+        half = np.abs(rot) @ np.array(s.aabb[3:])
+        boxes.append((centre - half, centre + half))
+    if not boxes:
+        return None
+    return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+
+def clip_planes(shapes: Sequence[GeomShape], poses: BodyPoses, lo: np.ndarray, hi: np.ndarray,
+                margin: float = _FLOOR_MARGIN) -> list[GeomShape]:
+    """Shrinks every plane to the part under the box [lo - margin, hi + margin] (world frame).
+
+    MuJoCo's ``size`` of a plane holds its half extents (0: infinite); the paper cell's floor is
+    24 m x 24 m, which would dwarf the cell. Planes that do not meet the box are kept as they
+    are; other shapes are returned unchanged.
+
+    Args:
+        shapes: Shapes from ``model_geometry``.
+        poses: World pose of each body the shapes hang from.
+        lo: Lower corner of the cell's box, metres.
+        hi: Upper corner of the cell's box, metres.
+        margin: Floor drawn around the box, metres.
+
+    Returns:
+        The shapes, with planes resized and re-centred in their body frame.
+    """
+    corners = np.array([[x, y, z] for x in (lo[0] - margin, hi[0] + margin)
+                        for y in (lo[1] - margin, hi[1] + margin) for z in (lo[2], hi[2])])
+    out = []
+    for s in shapes:
+        clip = s.kind == "plane" and s.body in poses
+        out.append(_clipped_plane(s, poses[s.body], corners) if clip else s)
+    return out
+
+
+def _clipped_plane(s: GeomShape, pose: tuple[np.ndarray, np.ndarray], corners: np.ndarray
+                   ) -> GeomShape:
+    """One plane cut to the corners' extent along its own x and y axes (and to its own size)."""
+    rot_b, rot_g = _matrix(pose[1]), _matrix(s.quat)
+    origin = np.asarray(pose[0]) + rot_b @ np.array(s.pos)
+    local = (corners - origin) @ (rot_b @ rot_g)  # the corners in the plane's frame
+    ranges = []
+    for axis in (0, 1):
+        half = s.size[axis] or np.inf
+        a, b = max(local[:, axis].min(), -half), min(local[:, axis].max(), half)
+        if not a < b:
+            return s
+        ranges.append((a, b))
+    centre = np.array([(ranges[0][0] + ranges[0][1]) / 2, (ranges[1][0] + ranges[1][1]) / 2, 0.0])
+    return dataclasses.replace(
+        s, pos=_floats(np.array(s.pos) + rot_g @ centre),
+        size=((ranges[0][1] - ranges[0][0]) / 2, (ranges[1][1] - ranges[1][0]) / 2, s.size[2]))
+
+
+def camera_eye(lo: np.ndarray, hi: np.ndarray) -> tuple[list[float], list[float]]:
+    """A default 3D-view eye framing the box [lo, hi]: from the -y side, above, at its centre.
+
+    Args:
+        lo: Lower corner of the cell's box, metres.
+        hi: Upper corner of the cell's box, metres.
+
+    Returns:
+        (eye position, look target), world frame, metres.
+    """
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    target = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2,
+                       lo[2] + _EYE_TARGET_HEIGHT * (hi[2] - lo[2])])
+    distance = _EYE_DISTANCE * max(hi[0] - lo[0], hi[1] - lo[1])
+    eye = target + distance * np.array([0.0, -np.cos(_EYE_ELEVATION), np.sin(_EYE_ELEVATION)])
+    return [round(float(v), 3) for v in eye], [round(float(v), 3) for v in target]
 
 
 def body_entity_paths(model: Any) -> dict[str, str]:
@@ -292,28 +412,51 @@ def geometry_archetypes(shapes: Sequence[GeomShape]) -> dict[str, Any]:
     return out
 
 
-def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
-    """The default viewer layout: the 3D cell beside backlog / robot-state plots and events.
+def _whole_run() -> Any:
+    """A time-series x axis that always spans the whole recording (not a window at the cursor)."""
+    return rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+                                                 end=rrb.TimeRangeBoundary.infinite()))
+
+
+def default_blueprint(*, camera: bool = False,
+                      eye: tuple[Sequence[float], Sequence[float]] | None = None
+                      ) -> rrb.Blueprint:
+    """The default viewer layout: the 3D cell beside the plots and the event log.
+
+    Right column, top to bottom: backlog with its bounds; the integer robot state (RS, Go,
+    tries); the 0/1 signals (O_j, S, c, HF, worker presence; BL is left to the backlog plot);
+    the wrist force; the events. Every plot's x axis spans the whole run.
 
     Args:
         camera: Whether to add a 2D view of the head camera below the 3D view.
+        eye: Default 3D eye as (position, look target), world frame, metres
+            (``camera_eye``); None leaves it to the viewer.
 
     Returns:
-        A Rerun blueprint, active on the ``sim_time`` timeline.
+        A Rerun blueprint, active on the ``sim_time`` timeline, selection panel collapsed.
     """
-    left: rrb.Container | rrb.View = rrb.Spatial3DView(origin=f"/{WORLD}", name="cell")
+    controls = None if eye is None else rrb.EyeControls3D(position=list(eye[0]),
+                                                          look_target=list(eye[1]))
+    left: rrb.Container | rrb.View = rrb.Spatial3DView(origin=f"/{WORLD}", name="cell",
+                                                       eye_controls=controls)
     if camera:
         left = rrb.Vertical(left, rrb.Spatial2DView(origin=f"/{HEAD_CAMERA}", name="head camera"),
                             row_shares=[3, 1])
+    integers = [f"$origin/{n}" for n in _INTEGER_STATE]
+    signals = ["+ $origin/**", *(f"- $origin/{n}" for n in (*_INTEGER_STATE, _BACKLOG_STATE))]
     right = rrb.Vertical(
-        rrb.TimeSeriesView(origin=f"/{BACKLOG}", name="backlog [%]"),
-        rrb.TimeSeriesView(origin=f"/{STATE}", name="robot and spec state"),
-        rrb.TimeSeriesView(origin=f"/{WRIST_FORCE}", name="wrist force [N]"),
+        rrb.TimeSeriesView(origin=f"/{BACKLOG}", name="backlog [%]", axis_x=_whole_run()),
+        rrb.TimeSeriesView(origin=f"/{STATE}", contents=integers,
+                           name="robot state (RS, Go, tries)", axis_x=_whole_run()),
+        rrb.TimeSeriesView(origin=f"/{STATE}", contents=signals, name="signals (0/1)",
+                           axis_x=_whole_run(), axis_y=rrb.ScalarAxis(range=(-0.1, 1.1))),
+        rrb.TimeSeriesView(origin=f"/{WRIST_FORCE}", name="wrist force [N]",
+                           axis_x=_whole_run()),
         rrb.TextLogView(origin=f"/{EVENTS}", name="events"),
-        row_shares=[3, 3, 2, 3],
+        row_shares=[3, 2, 2, 2, 3],
     )
     return rrb.Blueprint(rrb.Horizontal(left, right, column_shares=[3, 2]),
-                         rrb.TimePanel(timeline=SIM_TIME), collapse_panels=False)
+                         rrb.TimePanel(timeline=SIM_TIME), rrb.SelectionPanel(state="collapsed"))
 
 
 class _PoseBuffer:
@@ -437,37 +580,52 @@ class Recorder:
         self._flush_seconds = flush_seconds
         self._camera_size = camera_size
         self._rec = rr.RecordingStream(APP_ID, send_properties=True)
-        self._rec.save(self.path, default_blueprint=default_blueprint(camera=bool(camera_hz)))
+        self._rec.save(self.path)  # the blueprint follows in on_start, once the cell is known
+        self._blueprint_sent = False
         self._closer = weakref.finalize(self, _close_stream, self._rec)
         self._t = 0.0
         self._step = 0
         self._next_pose = self._next_laser = self._next_camera = 0.0
         self._last_flush = time.perf_counter()
         self._poses: _PoseBuffer | None = None
+        self._shapes: list[dict[str, Any]] = []  # per moving body: entity -> its shapes
+        self._hidden = np.zeros(0, dtype=bool)  # per moving body: parked below the floor
         self._rows: dict[str, _Rows] = {}  # every temporal entity except the poses
         self._laser = self._buffer(LASER, _points_columns)
         self._events = self._buffer(EVENTS, _text_columns)
+        self._last_backlog: tuple[float, int, float] | None = None  # (t, step, percent)
+        self._delivery_t: float | None = None  # last delivery since the last spec step
         self.rows = {"spec_steps": 0, "events": 0, "pose_frames": 0}
 
     # ---- observer callbacks -------------------------------------------------------------
 
     def on_start(self, world: Any) -> None:
-        """Logs the static cell (geometry, fixed bodies, series styles) and the first poses."""
+        """Logs the static cell (geometry, fixed bodies, series styles), the layout, first poses.
+
+        The floor is clipped to the cell's bounding box plus ``_FLOOR_MARGIN`` and the
+        blueprint's 3D eye frames that box (``scene_bounds``, ``clip_planes``, ``camera_eye``).
+        """
         self._set_time(float(getattr(world, "time", 0.0)), 0)
         self._log_series_styles()
         model = _model_of(world)
         names, pos, quat = world.body_poses()
         names = list(names)
+        eye = None
         if model is not None:
             paths = body_entity_paths(model)
             moving = dict(zip((_name(model, "body", b) for b in range(model.nbody)),
                               moving_bodies(model), strict=True))
-            drawn = set(names) | {"world"}  # a body without a pose cannot be placed
-            self._log_geometry([g for g in model_geometry(model) if g.body in drawn], paths)
+            poses = {"world": (np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))}
+            poses.update((n, (pos[i], quat[i])) for i, n in enumerate(names))
+            shapes = [g for g in model_geometry(model) if g.body in poses]  # posed bodies only
+            bounds = scene_bounds(shapes, poses)
+            if bounds is not None:
+                shapes, eye = clip_planes(shapes, poses, *bounds), camera_eye(*bounds)
         else:  # no model exposed: every reported body is drawn as a moving frame
             paths = {n: BODY.format(group=_group_of(n), body=rr.escape_entity_path_part(n))
                      for n in names}
             moving = dict.fromkeys(names, True)
+            shapes = []
         for i, n in enumerate(names):
             if n in paths and not moving.get(n, True):
                 self._rec.log(paths[n], rr.Transform3D(
@@ -475,8 +633,10 @@ class Recorder:
                     static=True)
         keep = [i for i, n in enumerate(names) if n in paths and moving.get(n, True)]
         self._poses = _PoseBuffer([paths[names[i]] for i in keep], np.array(keep, dtype=int))
+        self._log_geometry(shapes, paths, [names[i] for i in keep], pos[keep, 2] < _HIDDEN_BELOW)
         self._rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self._log_stations(world)
+        self._send_blueprint(eye)
         self.on_physics(world, self._t)
         self._flush(force=True)
 
@@ -496,7 +656,12 @@ class Recorder:
             self._flush()
 
     def on_spec_step(self, record: Any) -> None:
-        """Logs one spec step: backlog, every spec variable, and the decision as an event.
+        """Logs one spec step: backlog, every spec variable, and the decision as one event.
+
+        The backlog goes to ``/plots/backlog`` (the value the strategy saw, one row per step)
+        and to the ``/plots/backlog/level`` line, which holds the value until a delivery
+        (``on_event("delivery", ...)``) and jumps there when the backlog rose across the step
+        (the backlog stays constant while the robot is at the workstation, the spec's v4).
 
         Args:
             record: A ``hri_sim.episode.SpecStepRecord`` (or a mapping with its fields):
@@ -515,6 +680,7 @@ class Recorder:
             bl_percent = 100.0 * float(inputs["BL"]) / self._levels
         if bl_percent is not None:
             self._scalar(BACKLOG, t, step, float(bl_percent))
+            self._backlog_level(t, step, float(bl_percent))
         self._scalar(BACKLOG_LOWER, t, step, 100.0 * self._bl_min / self._levels)
         self._scalar(BACKLOG_UPPER, t, step, 100.0 * self._bl_max / self._levels)
         for name, value in {**inputs, **outputs}.items():
@@ -531,7 +697,15 @@ class Recorder:
         self._flush()
 
     def on_event(self, kind: str, text: str, level: str = "info") -> None:
-        """Logs an event (skill start/end, dropoff, worker, monitor finding) at the current time."""
+        """Logs an event (skill start/end, dropoff, worker, monitor finding) at the current time.
+
+        ``action`` events are skipped: the spec step's line already names the chosen action
+        with the inputs seen. A ``delivery`` event also times the backlog line's jump.
+        """
+        if kind == "action":
+            return
+        if kind == "delivery":
+            self._delivery_t = self._t
         lvl = _LEVELS.get(str(level).lower(), rr.TextLogLevel.INFO)
         self._events.add(self._t, self._step, (f"[{kind}] {text}", lvl))
         self.rows["events"] += 1
@@ -562,6 +736,7 @@ class Recorder:
     def close(self) -> None:
         """Sends the buffers and closes the file; idempotent."""
         if self._closer.alive:
+            self._send_blueprint(None)
             self._flush_buffers()
             self._closer()
 
@@ -577,6 +752,27 @@ class Recorder:
         self._rec.set_time(SIM_TIME, duration=t)
         self._rec.set_time(SPEC_STEP, sequence=step)
 
+    def _send_blueprint(self, eye: tuple[Sequence[float], Sequence[float]] | None) -> None:
+        """Stores the default layout in the file, once (``eye``: see ``default_blueprint``)."""
+        if not self._blueprint_sent:
+            self._blueprint_sent = True
+            self._rec.send_blueprint(default_blueprint(camera=self._camera_dt is not None,
+                                                       eye=eye),
+                                     make_active=False, make_default=True)
+
+    def _backlog_level(self, t: float, step: int, percent: float) -> None:
+        """Adds the step's rows to the backlog line: hold and jump at a delivery, then t."""
+        rows = self._buffer(BACKLOG_LEVEL, _scalar_columns)
+        prev, jump, self._delivery_t = self._last_backlog, self._delivery_t, None
+        if prev is not None and jump is not None and percent > prev[2] and prev[0] < jump <= t:
+            rows.add(max(prev[0], jump - _JUMP_SECONDS), prev[1], prev[2])
+            rows.add(jump, prev[1], percent)
+            if jump == t:
+                self._last_backlog = (t, step, percent)
+                return
+        rows.add(t, step, percent)
+        self._last_backlog = (t, step, percent)
+
     def _buffer(self, path: str, columns: Callable[[list[Any]], Any]) -> _Rows:
         rows = self._rows.get(path)
         if rows is None:
@@ -586,7 +782,10 @@ class Recorder:
     def _scalar(self, path: str, t: float, step: int, value: Any, label: str | None = None
                 ) -> None:
         if label is not None and path not in self._rows:
-            self._rec.log(path, rr.SeriesLines(names=label, widths=2.0), static=True)
+            # A spec variable: its value holds until the next spec step; every row is drawn.
+            self._rec.log(path, rr.SeriesLines(names=label, widths=2.0,
+                                               interpolation_mode="StepAfter",
+                                               aggregation_policy="Off"), static=True)
         self._buffer(path, _scalar_columns).add(t, step, value)
 
     def _flush_buffers(self) -> None:
@@ -607,6 +806,9 @@ class Recorder:
         _, pos, quat = world.body_poses()  # fresh arrays: kept without copying
         self._poses.add(t, self._step, pos, quat)
         self.rows["pose_frames"] += 1
+        hidden = pos[self._poses.index, 2] < _HIDDEN_BELOW
+        if (hidden != self._hidden).any():
+            self._show_or_hide(t, hidden)
         wrench = getattr(world, "wrist_wrench", None)
         if wrench is not None:
             fx, fy, fz = (float(f) for f in wrench()[0])
@@ -643,8 +845,15 @@ class Recorder:
                                             show_labels=True), static=True)
 
     def _log_series_styles(self) -> None:
-        self._rec.log(BACKLOG, rr.SeriesLines(names="backlog", colors=[31, 119, 180], widths=2.5),
+        self._rec.log(BACKLOG, rr.SeriesPoints(names="BL at spec steps", colors=[31, 119, 180],
+                                               markers="circle", marker_sizes=3.0), static=True)
+        # Not aggregated: the viewer would average the hold and jump rows (1 ms apart) of a
+        # delivery into one point, and draw the jump as a ramp again.
+        self._rec.log(BACKLOG_LEVEL, rr.SeriesLines(names="backlog", colors=[31, 119, 180],
+                                                    widths=2.0, aggregation_policy="Off"),
                       static=True)
+        self._rec.log(WORKER_PRESENT, rr.SeriesLines(names="worker present", widths=2.0,
+                                                     interpolation_mode="StepAfter"), static=True)
         lower, upper = (100.0 * b / self._levels for b in (self._bl_min, self._bl_max))
         for path, label in ((BACKLOG_LOWER, f"lower bound {lower:.1f} % (exclusive)"),
                             (BACKLOG_UPPER, f"upper bound {upper:.1f} %")):
@@ -653,15 +862,41 @@ class Recorder:
         self._rec.log(WRIST_FORCE, rr.SeriesLines(names=["fx", "fy", "fz", "|f|"], widths=1.0),
                       static=True)
 
-    def _log_geometry(self, shapes: Sequence[GeomShape], paths: Mapping[str, str]) -> None:
+    def _log_geometry(self, shapes: Sequence[GeomShape], paths: Mapping[str, str],
+                      moving: Sequence[str], hidden: np.ndarray) -> None:
+        """Logs each body's shapes: static for fixed bodies, at the start time for moving ones.
+
+        A moving body's shapes are temporal so that they can be cleared while the body is
+        parked below ``_HIDDEN_BELOW`` (an absent person) and logged again when it is back
+        (``_show_or_hide``); static data would outlive a clear. ``moving`` lists the moving
+        bodies in pose-buffer order, ``hidden`` whether each is parked now.
+        """
         by_body: dict[str, list[GeomShape]] = {}
         for s in shapes:
             by_body.setdefault(s.body, []).append(s)
+        order = {name: j for j, name in enumerate(moving)}
+        self._shapes = [{} for _ in moving]
+        self._hidden = np.asarray(hidden, dtype=bool).copy()
         for body, group in by_body.items():
+            j = order.get(body)
             for child, archetype in geometry_archetypes(group).items():
-                self._rec.log(f"{paths[body]}/{child}", archetype, static=True)
+                entity = f"{paths[body]}/{child}"
+                if j is None:
+                    self._rec.log(entity, archetype, static=True)
+                    continue
+                self._shapes[j][entity] = archetype
+                if not self._hidden[j]:
+                    self._rec.log(entity, archetype)
         self._rec.log(paths.get("world", BODY.format(group=GROUP_CELL, body="world")),
                       rr.Transform3D(translation=[0.0, 0.0, 0.0]), static=True)
+
+    def _show_or_hide(self, t: float, hidden: np.ndarray) -> None:
+        """Clears the shapes of bodies just parked, logs those of bodies just back, at t."""
+        self._set_time(t, self._step)
+        for j in np.flatnonzero(hidden != self._hidden):
+            for entity, archetype in self._shapes[j].items():
+                self._rec.log(entity, rr.Clear(recursive=False) if hidden[j] else archetype)
+        self._hidden = hidden.copy()
 
 
 def _next_tick(due: float, t: float, dt: float) -> float:

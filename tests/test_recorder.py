@@ -174,6 +174,7 @@ def test_recording_contents_and_row_counts(tmp_path: Path) -> None:
     fake_episode([rec], steps=5, step_seconds=2.0)
     rows = read_rows(path)
     assert rows["/plots/backlog"] == 5 + 1  # one per spec step + the static style row
+    assert rows["/plots/backlog/level"] == 5 + 1  # no delivery: the line has the same rows
     assert rows["/plots/backlog/upper_bound"] == 5 + 1
     assert rows["/plots/state/Go"] == 5 + 1
     # one decision per step + one skill event per step + 1 monitor finding + the end event
@@ -306,9 +307,12 @@ class _Count:
     def __init__(self) -> None:
         self.events: list[tuple[str, str]] = []
         self.steps = 0
+        self.delivery_steps: list[int] = []  # spec steps seen before each delivery event
 
     def on_event(self, kind: str, text: str, level: str) -> None:
         self.events.append((kind, level))
+        if kind == "delivery":
+            self.delivery_steps.append(self.steps)
 
     def on_spec_step(self, record: object) -> None:
         self.steps += 1
@@ -340,7 +344,17 @@ def test_episode_recording_rows_match_the_loop(episode_recording) -> None:
     assert rows["/plots/backlog"] == n_records + 1  # + the static series style
     assert rows["/plots/state/RS"] == n_records + 1
     assert rows["/plots/state/Go"] == n_records + 1
-    assert rows["/events"] == n_records + len(count.events) + 1  # decisions, events, the end
+    # one line per decision, every loop event except the "action" ones (the decision line
+    # names the action), and the end
+    others = [e for e in count.events if e[0] != "action"]
+    assert len(others) < len(count.events)
+    assert rows["/events"] == n_records + len(others) + 1
+    # The backlog line: one row per step, plus hold and jump for each step across which the
+    # backlog rose with a delivery in it (record k-1 -> k).
+    bl = [r["inputs"]["BL"] for r in summary.trace]
+    jumps = {k for k in count.delivery_steps if 0 < k < n_records and bl[k] > bl[k - 1]}
+    assert jumps  # the minute holds a delivery
+    assert rows["/plots/backlog/level"] == n_records + 2 * len(jumps) + 1
     assert rows["/world/robot/base_footprint"] == 1 + round(60.0 * 10)  # on_physics at 10 Hz
     assert rows["/world/cell/counter/boxes"] == 1
     verify(path)
@@ -384,7 +398,143 @@ def test_default_blueprint_is_stored_in_the_file(tmp_path: Path) -> None:
             kinds += [x[0] for x in batch.column("ViewBlueprint:class_identifier").to_pylist()]
     assert sorted(zip(origins, kinds, strict=True)) == [
         ("/events", "TextLog"), ("/plots/backlog", "TimeSeries"), ("/plots/state", "TimeSeries"),
-        ("/plots/wrist_force", "TimeSeries"), ("/world", "3D")]
+        ("/plots/state", "TimeSeries"), ("/plots/wrist_force", "TimeSeries"), ("/world", "3D")]
+
+
+def _blueprint_columns(path: Path) -> dict[str, list]:
+    """Blueprint component column -> one list of values per row (the stored default layout)."""
+    reader = rr.chunk.RrdReader(path)
+    (blueprint,) = reader.blueprints()
+    out: dict[str, list] = {}
+    for chunk in reader.stream(store=blueprint):
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            if ":" in name:
+                out.setdefault(name, []).extend(batch.column(name).to_pylist())
+    return out
+
+
+def test_default_blueprint_shows_whole_run_plots_and_frames_the_cell(tmp_path: Path) -> None:
+    path = tmp_path / "bp.rrd"
+    fake_episode([R.Recorder(path)], steps=1)
+    cols = _blueprint_columns(path)
+    n_plots = cols["ViewBlueprint:class_identifier"].count(["TimeSeries"])
+    assert n_plots == 4 and cols["TimeAxis:view_range"] == [[{"start": None, "end": None}]] * 4
+    queries = cols["ViewContents:query"]
+    assert ["$origin/RS", "$origin/Go", "$origin/tries"] in queries
+    signals = next(q for q in queries if q[0] == "+ $origin/**")
+    assert "- $origin/BL" in signals and "- $origin/RS" in signals  # BL has the backlog plot
+    # The eye looks at the centre of the model's bounding box at the start (planes left out),
+    # from the -y side and above.
+    start = FakeWorld()
+    m, d = start.model, start.data
+    solid = [g for g in range(m.ngeom) if m.geom_type[g] != 0 and m.geom_group[g] < 3]
+    half = np.array([np.abs(d.geom_xmat[g].reshape(3, 3)) @ m.geom_aabb[g, 3:] for g in solid])
+    centre = np.array([d.geom_xpos[g] + d.geom_xmat[g].reshape(3, 3) @ m.geom_aabb[g, :3]
+                       for g in solid])
+    lo, hi = (centre - half).min(axis=0), (centre + half).max(axis=0)
+    ((target,),), ((eye,),) = cols["EyeControls3D:look_target"], cols["EyeControls3D:position"]
+    assert target[:2] == pytest.approx((lo[:2] + hi[:2]) / 2, abs=2e-3)
+    assert lo[2] < target[2] < hi[2] and target[2] < eye[2]
+    assert eye[1] < lo[1] and eye[0] == target[0]
+
+
+def test_floor_is_clipped_to_the_cell_and_textures_are_grey() -> None:
+    xml = _MJCF.replace('<material name="blue" rgba="0 0 1 1"/>',
+                        '<material name="blue" rgba="0 0 1 1"/><texture name="grid" '
+                        'type="2d" builtin="checker" width="8" height="8"/><material '
+                        'name="tiles" texture="grid" rgba="1 1 1 1"/>').replace(
+        'type="plane" size="0 0 0.1" rgba="0.8 0.8 0.8 1"',
+        'type="plane" size="12 12 0.1" material="tiles" pos="0.5 0 0"')
+    model = mujoco.MjModel.from_xml_string(xml)
+    shapes = R.model_geometry(model)
+    (floor,) = [s for s in shapes if s.kind == "plane"]
+    assert floor.rgba == (0.62, 0.62, 0.62, 1.0)  # textured: neutral grey, not white
+    poses = {"world": (np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))}
+    (clipped,) = [s for s in R.clip_planes([floor], poses, np.array([-1.0, -2.0, 0.0]),
+                                           np.array([3.0, 1.0, 1.5]), margin=0.5)]
+    assert clipped.size == pytest.approx((2.5, 2.0, 0.1))  # x -1.5..3.5, y -2.5..1.5
+    assert clipped.pos == pytest.approx((1.0, -0.5, 0.0))
+    far = R.clip_planes([floor], poses, np.array([20.0, 20.0, 0.0]), np.array([21.0, 21.0, 1.0]))
+    assert far == [floor]  # no overlap: kept as it is
+    edge = R.clip_planes([floor], poses, np.array([10.0, -1.0, 0.0]), np.array([14.0, 1.0, 1.0]))
+    assert edge[0].size[0] == pytest.approx((12.5 - 9.0) / 2)  # cut at the plane's own edge
+
+
+def test_backlog_line_holds_then_jumps_at_a_delivery(tmp_path: Path) -> None:
+    path = tmp_path / "jump.rrd"
+    rec = R.Recorder(path, pose_hz=10.0, laser_hz=0.0)
+    world = FakeWorld()
+    rec.on_start(world)
+
+    def step(k: int, bl: int) -> None:
+        rec.on_spec_step({"step": k, "time": world.time, "inputs": {"BL": bl}, "outputs": {}})
+
+    def run(seconds: float) -> None:
+        for _ in range(round(seconds * 10)):
+            world.step(round(0.1 / world.model.opt.timestep))
+            rec.on_physics(world, world.time)
+
+    step(0, 10)
+    run(4.0)
+    rec.on_event("delivery", "deliverable_0 handed over to the worker")
+    t_delivery = world.time
+    run(2.0)
+    step(1, 25)  # +15 units across the step with the delivery: hold, then jump
+    run(3.0)
+    rec.on_event("delivery", "no deliverable in the satchel", "error")
+    run(1.0)
+    step(2, 24)  # fell: a straight segment, whatever the events
+    rec.on_end({})
+    t, v = [], []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in rr.chunk.RrdReader(path).stream():
+            if chunk.entity_path == "/plots/backlog/level" and not chunk.is_static:
+                b = chunk.to_record_batch()
+                t += list(b.column("sim_time").cast("int64").to_numpy() / 1e9)
+                v += [x[0] for x in b.column("Scalars:scalars").to_pylist()]
+    pct = [100 * u / 30 for u in (10, 10, 25, 25, 24)]
+    assert v == pytest.approx(pct)
+    assert t == pytest.approx([0.0, t_delivery - 1e-3, t_delivery, 6.0, 10.0], abs=2e-6)
+    assert read_rows(path)["/plots/backlog"] == 3 + 1  # the steps' own series is unchanged
+
+
+def test_parked_person_is_hidden_not_drawn_under_the_floor(tmp_path: Path) -> None:
+    world_mod = pytest.importorskip("hri_sim.world")
+    world = world_mod.World()
+    worker = world.layout.worker
+    path = tmp_path / "parked.rrd"
+    rec = R.Recorder(path, pose_hz=10.0, laser_hz=0.0, flush_seconds=0.0)
+    rec.on_start(world)
+    for k in range(30):  # 3 s: parked (absent) from 1 s to 2 s
+        if k in (10, 20):
+            world.set_person_present(worker, k == 20)
+        world.step(round(0.1 / world.model.opt.timestep))
+        rec.on_physics(world, world.time)
+    rec.on_end({})
+    prefix = f"/world/people/{worker}/"
+    shapes: dict[str, list[tuple[float, bool]]] = {}  # entity -> (time, cleared) per row
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for chunk in rr.chunk.RrdReader(path).stream():
+            b = chunk.to_record_batch()
+            if "sim_time" not in b.schema.names or chunk.entity_path.count("/") != 4:
+                continue
+            t = b.column("sim_time").cast("int64").to_numpy() / 1e9
+            cleared = "Clear:is_recursive" in b.schema.names
+            shapes.setdefault(chunk.entity_path, []).extend((x, cleared) for x in t)
+    cleared = {p for p, rows in shapes.items() if any(c for _, c in rows)}
+    mine = {p for p in shapes if p.startswith(prefix)}
+    assert mine and cleared == mine  # nobody else is parked
+    for p in mine:  # drawn at the start, cleared when parked, drawn again
+        rows = shapes[p]
+        assert [c for _, c in sorted(rows)] == [False, True, False]
+        assert [t for t, _ in sorted(rows)] == pytest.approx([0.0, 1.1, 2.1], abs=1e-6)
+    parked = world.person_position(worker)
+    world.set_person_present(worker, False)
+    assert world.person_position(worker)[2] < -1.0 < parked[2]  # the world's parking height
+    verify(path)
 
 
 def test_geometry_in_body_frames_composes_to_mujocos_world_poses() -> None:

@@ -166,7 +166,6 @@ def test_dm_env_environment_drives_the_cell() -> None:
     assert env.summary.guarantee_violations == ()
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["paper_bl30", "paper_bl40_break", "paper_bl87"])
 def test_paper_experiments_keep_the_guarantees(name: str) -> None:
     s = run_episode(scenario(name), seed=0)
@@ -181,7 +180,6 @@ def test_paper_experiments_keep_the_guarantees(name: str) -> None:
         assert s.failed_tries == 1
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["paper_bl30", "paper_bl40_break", "paper_bl87"])
 def test_naive_fails_in_the_paper_experiments(name: str) -> None:
     s = run_episode(scenario(name), seed=0, duration=600.0, controller="naive")

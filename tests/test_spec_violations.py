@@ -1,7 +1,8 @@
 """Randomized spec-violation checks: abstract and physics episodes under the runtime monitors.
 
-Default run: 2000 abstract episodes per check and a few short physics episodes. Set
-``HRI_EPISODES=N`` for campaign-sized runs (N episodes per marked test).
+Default run: 2000 abstract episodes per check, a few short physics episodes and a campaign of six
+10-minute physics episodes. Set ``HRI_EPISODES=N`` for campaign-sized runs (N episodes per marked
+test).
 """
 
 from __future__ import annotations
@@ -78,7 +79,6 @@ def test_naive_controller_in_physics_is_caught(episode):
 
 
 @physics
-@pytest.mark.slow
 @pytest.mark.episodes(n=6, scenario=RANDOMIZED, abstract=False, duration=600.0, workers=2)
 def test_physics_campaign_of_ten_minute_episodes(episodes):
     episodes.assert_no_guarantee_violations()

@@ -296,6 +296,32 @@ class Transducer:
             u = u & (~vb | ~can0)
         return u
 
+    def recovery(self, s_bits: Mapping[str, bool], j: int, x_bits: Mapping[str, bool]
+                 ) -> tuple[dict[str, bool], bool] | None:
+        """A move for a next input that may break ENV_TRANS: SYS_TRANS holds and it lands in Z.
+
+        The usual choice (:meth:`choose`) is kept whenever it exists; otherwise the least output
+        with ``rho_s & Z'`` (preferences applied as filters). From a state in Z the strategy
+        wins again as long as the environment keeps its assumptions from then on.
+
+        Returns:
+            (primed output bits, whether goal j is met), or None when no such output exists.
+        """
+        usual = self.choose(s_bits, j, x_bits) if self.rank(j, s_bits) >= 0 else None
+        if usual is not None:
+            return usual
+        let, false = self.bdd.let, self.bdd.false
+        fix = {**s_bits, **x_bits}
+        allowed = let(fix, self.game.sys_trans) & let(x_bits, self._zp)
+        if allowed == false:
+            return None
+        for p in self.preferences:
+            ap = allowed & let(fix, p)
+            if ap != false:
+                allowed = ap
+        met = allowed & let(fix, self.game.sys_prog[j])
+        return (self._least(met), True) if met != false else (self._least(allowed), False)
+
     def initial_choice(self, x: Mapping[str, Value]) -> BDD:
         """Winning initial outputs for inputs x: ``theta_s & Z`` restricted, least values."""
         g = self.game
@@ -458,6 +484,46 @@ class Strategy:
         self._state = {**x, **y}
         self._bits = t.state_coder.encode(self._state)
         self._goal = goal
+        return dict(y)
+
+
+    def recover(self, inputs: Mapping[str, Value]) -> dict[str, Value]:
+        """Continues the play after the environment broke its assumptions.
+
+        Call it with the inputs that made :meth:`move` raise :class:`AssumptionViolation`. It
+        answers with outputs that satisfy SYS_TRANS from the current state and put the play
+        back into the winning region Z (the usual move when there is one), so the guarantee
+        holds again from here on, provided the environment keeps its assumptions from now on.
+        The goal counter is kept (ranks are recomputed from the state at every move).
+
+        Args:
+            inputs: The next input values (within their variables' ranges).
+
+        Returns:
+            The next outputs, name -> value.
+
+        Raises:
+            RuntimeError: Called before :meth:`initial`.
+            ValueError: An input outside its range, or no output satisfies SYS_TRANS and
+                reaches Z: the environment has pushed the play out of the winning region
+                (the state is left unchanged).
+        """
+        if self._state is None or self._bits is None:
+            raise RuntimeError("call initial() before recover()")
+        x = self._inputs(inputs)
+        bad = self._range_violation(x, True)
+        if bad is not None:
+            raise ValueError(f"cannot recover: {bad.describe()} does not hold for {x}")
+        t = self.transducer
+        picked = t.recovery(self._bits, self._goal, t.inputs.encode(x, primed=True))
+        if picked is None:
+            raise ValueError("cannot recover: no output satisfies SYS_TRANS and reaches the "
+                             f"winning region from {self._state} with inputs {x}")
+        pick, met = picked
+        y = t.outputs.decode(pick, primed=True)
+        self._state = {**x, **y}
+        self._bits = t.state_coder.encode(self._state)
+        self._goal = t.next_goal(self._goal) if met else self._goal
         return dict(y)
 
 

@@ -23,6 +23,12 @@ Observers (the recorder is one; every callback is optional):
 * ``on_start(world)``: once, after the world is reset, before the first spec step.
 * ``on_physics(world, t)``: every ``observer_dt`` seconds of simulated time ``t`` (float, s),
   after the physics steps of that control tick.
+* ``on_backlog(t, percent)``: the continuous backlog process (``BacklogState.level``, float
+  percent of the workstation's capacity, not quantized) at simulated time ``t`` (float, s):
+  once at ``t`` = 0 right after ``on_start``, every ``observer_dt`` right after ``on_physics``,
+  and at each delivery (the refill of ``deliver``) twice at the same ``t``: the level just before
+  the refill (left out when the last sample was already that value at that time) and right
+  after it, so the jump is exact. Between deliveries the samples never rise.
 * ``on_spec_step(record)``: at each spec step, with a :class:`SpecStepRecord` (step 0 is the
   initial state): ``step``, ``time``, ``inputs`` (dict), ``outputs`` (``{"Go": int}``),
   ``backlog_percent``, ``action`` (the plan of the step now starting), ``duration`` (of the step
@@ -352,6 +358,9 @@ class Episode:
         self.observer_every = max(1, round(timing.observer_dt / timing.control_dt))
         self._on_physics = [f for o in self.observers
                             if (f := getattr(o, "on_physics", None)) is not None]
+        self._on_backlog = [f for o in self.observers
+                            if (f := getattr(o, "on_backlog", None)) is not None]
+        self._backlog_sent: tuple[float, float] | None = None  # last (t, percent) sent
         lo, hi = scenario.worker.initial_backlog_percent
         init_percent = float(r_init.uniform(lo, hi)) if hi > lo else lo
         init_units = self.params.percent_to_units(init_percent)
@@ -438,6 +447,7 @@ class Episode:
             f = getattr(o, "on_start", None)
             if f is not None:
                 f(self.world)
+        self._send_backlog()
         self._wall0 = _time.perf_counter()
         self._pending_inputs = self._observe(None)
         self._pending_result = None
@@ -517,9 +527,10 @@ class Episode:
         self.world.step(self.substeps)
         self.physics_steps += self.substeps
         self.ticks += 1
-        if self._on_physics and self.ticks % self.observer_every == 0:
+        if (self._on_physics or self._on_backlog) and self.ticks % self.observer_every == 0:
             for f in self._on_physics:
                 f(self.world, self.world.time)
+            self._send_backlog()
 
     def _worker_leaves_or_returns(self, present: bool) -> None:
         """The worker leaves (putting her completed work down) or returns (picking it up)."""
@@ -538,8 +549,25 @@ class Episode:
         self._emit("worker", "the worker is back at her desk", "info")
 
     def deliver(self) -> None:
-        """The backlog refill when a deliverable is handed over (called by the skill hook)."""
+        """The backlog refill when a deliverable is handed over (called by the skill hook).
+
+        ``on_backlog`` observers get the level just before and right after the refill, both at
+        the current time (see the module docstring).
+        """
+        self._send_backlog()
         self.backlog = self.backlog_params.deliver(self.backlog)
+        self._send_backlog()
+
+    def _send_backlog(self) -> None:
+        """Calls ``on_backlog(t, percent)`` with the continuous level now, unless just sent."""
+        if not self._on_backlog:
+            return
+        sample = (self.world.time, self.backlog.level)
+        if sample == self._backlog_sent:
+            return
+        self._backlog_sent = sample
+        for f in self._on_backlog:
+            f(*sample)
 
     def summary(self, controller: str) -> EpisodeSummary:
         """The summary so far (calls no observer)."""
@@ -656,8 +684,8 @@ def run_episode(scenario: Scenario, *, seed: int, duration: float | None = None,
         seed: Episode seed.
         duration: Simulated seconds (None: the scenario's ``[episode] duration``).
         controller: ``"synthesized"`` (the GR(1) strategy) or ``"naive"``.
-        observers: Objects with any of ``on_start``, ``on_physics``, ``on_spec_step``,
-            ``on_event``, ``on_end`` (see the module docstring).
+        observers: Objects with any of ``on_start``, ``on_physics``, ``on_backlog``,
+            ``on_spec_step``, ``on_event``, ``on_end`` (see the module docstring).
 
     Returns:
         The :class:`EpisodeSummary`.

@@ -30,7 +30,7 @@ STATIONS = "world/stations"  # the spec's positions 0..N as labelled floor marke
 LASER = f"{ROBOT}/laser_scan"  # laser hits, world frame
 HEAD_CAMERA = "camera/head"
 BACKLOG = "plots/backlog"  # backlog in percent seen at each spec step (drawn as points)
-BACKLOG_LEVEL = "plots/backlog/level"  # the backlog between spec steps, jumps at deliveries
+BACKLOG_LEVEL = "plots/backlog/level"  # the continuous backlog (on_backlog), jumps at deliveries
 BACKLOG_LOWER = "plots/backlog/lower_bound"
 BACKLOG_UPPER = "plots/backlog/upper_bound"
 STATE = "plots/state"  # one child per spec variable: plots/state/RS, plots/state/Go, ...
@@ -62,7 +62,6 @@ _HIDDEN_BELOW = -1.0  # metres: bodies below this height are parked (absent) and
 _EYE_ELEVATION = np.radians(28.0)  # default 3D eye: angle above the horizontal
 _EYE_DISTANCE = 1.0  # default 3D eye: distance to the target per metre of the cell's span
 _EYE_TARGET_HEIGHT = 0.25  # default 3D eye: target height as a fraction of the cell's height
-_JUMP_SECONDS = 1e-3  # the backlog line's hold-then-jump at a delivery spans this long
 
 # Spec variables drawn in the integer-state plot; every other /plots/state series (O_j, S, c,
 # HF, worker presence) is a 0/1 signal and goes to the signals plot. BL has the backlog plot.
@@ -543,8 +542,8 @@ class Recorder:
     everything up to the last flush.
 
     Observer callbacks (called by ``hri_sim.episode.run_episode``): ``on_start(world)``,
-    ``on_physics(world, t)``, ``on_spec_step(record)``, ``on_event(kind, text, level)``,
-    ``on_end(summary)``.
+    ``on_physics(world, t)``, ``on_backlog(t, percent)``, ``on_spec_step(record)``,
+    ``on_event(kind, text, level)``, ``on_end(summary)``.
 
     Args:
         path: Output ``.rrd`` file (parent directories are created).
@@ -593,8 +592,7 @@ class Recorder:
         self._rows: dict[str, _Rows] = {}  # every temporal entity except the poses
         self._laser = self._buffer(LASER, _points_columns)
         self._events = self._buffer(EVENTS, _text_columns)
-        self._last_backlog: tuple[float, int, float] | None = None  # (t, step, percent)
-        self._delivery_t: float | None = None  # last delivery since the last spec step
+        self._backlog_level = self._buffer(BACKLOG_LEVEL, _scalar_columns)
         self.rows = {"spec_steps": 0, "events": 0, "pose_frames": 0}
 
     # ---- observer callbacks -------------------------------------------------------------
@@ -655,13 +653,26 @@ class Recorder:
         if time.perf_counter() - self._last_flush >= self._flush_seconds:
             self._flush()
 
+    def on_backlog(self, t: float, percent: float) -> None:
+        """Adds one sample of the continuous backlog to the ``/plots/backlog/level`` line.
+
+        The loop calls it at the ``on_physics`` rate and on both sides of each delivery at the
+        same time, so the line falls while the worker works, is flat while she waits, is away
+        or the robot is at her desk, and jumps by delta at a hand-over.
+
+        Args:
+            t: Simulated time, s.
+            percent: The backlog in percent (not quantized).
+        """
+        t = float(t)
+        self._t = max(self._t, t)
+        self._backlog_level.add(t, self._step, float(percent))
+
     def on_spec_step(self, record: Any) -> None:
         """Logs one spec step: backlog, every spec variable, and the decision as one event.
 
-        The backlog goes to ``/plots/backlog`` (the value the strategy saw, one row per step)
-        and to the ``/plots/backlog/level`` line, which holds the value until a delivery
-        (``on_event("delivery", ...)``) and jumps there when the backlog rose across the step
-        (the backlog stays constant while the robot is at the workstation, the spec's v4).
+        The backlog the strategy saw goes to ``/plots/backlog`` (one row per step; the line
+        between the steps comes from ``on_backlog``).
 
         Args:
             record: A ``hri_sim.episode.SpecStepRecord`` (or a mapping with its fields):
@@ -680,7 +691,6 @@ class Recorder:
             bl_percent = 100.0 * float(inputs["BL"]) / self._levels
         if bl_percent is not None:
             self._scalar(BACKLOG, t, step, float(bl_percent))
-            self._backlog_level(t, step, float(bl_percent))
         self._scalar(BACKLOG_LOWER, t, step, 100.0 * self._bl_min / self._levels)
         self._scalar(BACKLOG_UPPER, t, step, 100.0 * self._bl_max / self._levels)
         for name, value in {**inputs, **outputs}.items():
@@ -700,12 +710,10 @@ class Recorder:
         """Logs an event (skill start/end, dropoff, worker, monitor finding) at the current time.
 
         ``action`` events are skipped: the spec step's line already names the chosen action
-        with the inputs seen. A ``delivery`` event also times the backlog line's jump.
+        with the inputs seen.
         """
         if kind == "action":
             return
-        if kind == "delivery":
-            self._delivery_t = self._t
         lvl = _LEVELS.get(str(level).lower(), rr.TextLogLevel.INFO)
         self._events.add(self._t, self._step, (f"[{kind}] {text}", lvl))
         self.rows["events"] += 1
@@ -759,19 +767,6 @@ class Recorder:
             self._rec.send_blueprint(default_blueprint(camera=self._camera_dt is not None,
                                                        eye=eye),
                                      make_active=False, make_default=True)
-
-    def _backlog_level(self, t: float, step: int, percent: float) -> None:
-        """Adds the step's rows to the backlog line: hold and jump at a delivery, then t."""
-        rows = self._buffer(BACKLOG_LEVEL, _scalar_columns)
-        prev, jump, self._delivery_t = self._last_backlog, self._delivery_t, None
-        if prev is not None and jump is not None and percent > prev[2] and prev[0] < jump <= t:
-            rows.add(max(prev[0], jump - _JUMP_SECONDS), prev[1], prev[2])
-            rows.add(jump, prev[1], percent)
-            if jump == t:
-                self._last_backlog = (t, step, percent)
-                return
-        rows.add(t, step, percent)
-        self._last_backlog = (t, step, percent)
 
     def _buffer(self, path: str, columns: Callable[[list[Any]], Any]) -> _Rows:
         rows = self._rows.get(path)
@@ -847,8 +842,8 @@ class Recorder:
     def _log_series_styles(self) -> None:
         self._rec.log(BACKLOG, rr.SeriesPoints(names="BL at spec steps", colors=[31, 119, 180],
                                                markers="circle", marker_sizes=3.0), static=True)
-        # Not aggregated: the viewer would average the hold and jump rows (1 ms apart) of a
-        # delivery into one point, and draw the jump as a ramp again.
+        # Not aggregated: the viewer would average the two rows of a delivery (same time, old
+        # and new level) with their neighbours into one point and draw the jump as a ramp.
         self._rec.log(BACKLOG_LEVEL, rr.SeriesLines(names="backlog", colors=[31, 119, 180],
                                                     widths=2.0, aggregation_policy="Off"),
                       static=True)

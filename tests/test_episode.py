@@ -322,3 +322,43 @@ def test_people_and_worker_are_the_pure_schedules() -> None:
     assert len(crossings) == starts >= 3
     assert not all(p for _, p in expected) and any(p for _, p in expected)  # a break happened
     assert any(r.inputs["O1"] for r in tape.records) and any(r.inputs["O2"] for r in tape.records)
+
+
+class Backlog:
+    """Observer: the continuous backlog samples and the spec-step records."""
+
+    def __init__(self) -> None:
+        self.samples: list[tuple[float, float]] = []
+        self.records: list[SpecStepRecord] = []
+
+    def on_backlog(self, t: float, percent: float) -> None:
+        self.samples.append((t, percent))
+
+    def on_spec_step(self, record: SpecStepRecord) -> None:
+        self.records.append(record)
+
+
+def test_on_backlog_samples_the_continuous_backlog() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
+               "breaks = [{ start = 39.0, duration = 60.0 }]\n", "break_at_pickup.toml")
+    seen = Backlog()
+    s = run_episode(sc, seed=0, duration=125.0, observers=[seen])
+    t = np.array([a for a, _ in seen.samples])
+    v = np.array([b for _, b in seen.samples])
+    unit = 100.0 / sc.game.levels
+    assert t[0] == 0.0 and len(seen.records) == s.spec_steps + 1 >= 4
+    for rec in seen.records:  # the latest sample at each boundary, against what the spec saw
+        k = int(np.searchsorted(t, rec.time + 1e-9)) - 1
+        assert rec.time - t[k] < sc.timing.observer_dt + 1e-9
+        assert v[k] == pytest.approx(rec.backlog_percent, abs=unit)
+    assert (np.diff(t) >= 0).all() and np.diff(t).max() <= sc.timing.observer_dt + 1e-9
+    step = np.diff(v)
+    rises = np.flatnonzero(step > 0)
+    assert len(rises) == s.deliveries >= 1
+    delta = 100.0 * sc.game.delta / sc.game.levels
+    for k in rises:  # the level just before and right after the refill, at one time
+        assert t[k + 1] == t[k] and v[k + 1] == pytest.approx(min(100.0, v[k] + delta))
+    assert (np.delete(step, rises) <= 0).all()  # never up between deliveries
+    assert (step[t[1:] <= 20.0] < 0).all()  # down while she works (robot on its way)
+    away = v[(t > 39.0 + 0.2) & (t < 99.0 - 0.2)]
+    assert len(away) > 500 and away.min() == away.max()  # flat during her break

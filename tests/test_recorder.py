@@ -93,33 +93,54 @@ class FakeWorld:
         return np.full((height, width, 3), 128, dtype=np.uint8)
 
 
+FAKE_RATE = 0.5  # percent per second: the fake worker's backlog falls this fast
+FAKE_DELTA = 50.0  # percent: refill at the fake delivery
+
+
+def _notify(observers, name: str, *args) -> None:
+    """Calls the callback ``name`` on every observer that has it (all are optional)."""
+    for o in observers:
+        f = getattr(o, name, None)
+        if f is not None:
+            f(*args)
+
+
 def fake_episode(observers, *, steps: int = 5, step_seconds: float = 2.0,
-                 physics_hz: float = 50.0, crash_at: int | None = None) -> FakeWorld:
-    """A tiny loop with the episode loop's observer protocol; raises at step ``crash_at``."""
+                 physics_hz: float = 50.0, crash_at: int | None = None,
+                 deliver_at: float | None = None) -> FakeWorld:
+    """A tiny loop with the episode loop's observer protocol; raises at step ``crash_at``.
+
+    The backlog starts at 40 % and falls at ``FAKE_RATE``; a delivery at ``deliver_at``
+    seconds refills it by ``FAKE_DELTA``, reported as the loop does: ``on_backlog`` right
+    after the refill, at the time of the sample just sent with the level before it.
+    """
     world = FakeWorld()
     substeps = round(1.0 / (physics_hz * world.model.opt.timestep))
-    for o in observers:
-        o.on_start(world)
+    level, last = 40.0, 0.0
+    _notify(observers, "on_start", world)
+    _notify(observers, "on_backlog", world.time, level)
     for k in range(1, steps + 1):
         if k == crash_at:
             raise RuntimeError("injected crash")
-        for o in observers:
-            o.on_event("skill", f"navigate start (step {k})", "info")
+        _notify(observers, "on_event", "skill", f"navigate start (step {k})", "info")
         for _ in range(round(step_seconds * physics_hz)):
             world.step(substeps)
-            for o in observers:
-                o.on_physics(world, world.time)
+            level, last = level - FAKE_RATE * (world.time - last), world.time
+            _notify(observers, "on_physics", world, world.time)
+            _notify(observers, "on_backlog", world.time, level)
+            if deliver_at is not None and abs(world.time - deliver_at) < 1e-9:
+                level += FAKE_DELTA
+                _notify(observers, "on_event", "delivery",
+                        "deliverable_0 handed over to the worker", "info")
+                _notify(observers, "on_backlog", world.time, level)
         record = {"step": k, "time": world.time,
                   "inputs": {"RS": k % 4, "BL": 10 + k, "O1": k == 2, "HF": k > 3, "tries": 0},
                   "outputs": {"Go": (k + 1) % 4}, "action": "navigate", "mode": "strategy"}
         if k == 3:  # the loop reports each monitor finding as an event with its level
-            for o in observers:
-                o.on_event("monitor", "assumption d1 violated at step 3", "warn")
-        for o in observers:
-            o.on_spec_step(record)
-    for o in observers:
-        o.on_end({"sim_seconds": world.time, "spec_steps": steps, "guarantee_violations": [],
-                  "assumption_violations": [{}]})
+            _notify(observers, "on_event", "monitor", "assumption d1 violated at step 3", "warn")
+        _notify(observers, "on_spec_step", record)
+    _notify(observers, "on_end", {"sim_seconds": world.time, "spec_steps": steps,
+                                  "guarantee_violations": [], "assumption_violations": [{}]})
     return world
 
 
@@ -171,10 +192,12 @@ def test_capsule_is_shifted_to_start_at_its_end_cap() -> None:
 def test_recording_contents_and_row_counts(tmp_path: Path) -> None:
     path = tmp_path / "ep.rrd"
     rec = R.Recorder(path, pose_hz=10.0, laser_hz=5.0)
-    fake_episode([rec], steps=5, step_seconds=2.0)
+    count = _Count()
+    fake_episode([rec, count], steps=5, step_seconds=2.0)
     rows = read_rows(path)
     assert rows["/plots/backlog"] == 5 + 1  # one per spec step + the static style row
-    assert rows["/plots/backlog/level"] == 5 + 1  # no delivery: the line has the same rows
+    assert count.backlog == 1 + 5 * 2 * 50  # the fake loop's samples: t = 0, then 50 Hz
+    assert rows["/plots/backlog/level"] == count.backlog + 1  # one row per on_backlog
     assert rows["/plots/backlog/upper_bound"] == 5 + 1
     assert rows["/plots/state/Go"] == 5 + 1
     # one decision per step + one skill event per step + 1 monitor finding + the end event
@@ -308,6 +331,12 @@ class _Count:
         self.events: list[tuple[str, str]] = []
         self.steps = 0
         self.delivery_steps: list[int] = []  # spec steps seen before each delivery event
+        self.backlog = 0  # on_backlog calls
+        self.levels: list[tuple[float, float]] = []  # their (t, percent)
+
+    def on_backlog(self, t: float, percent: float) -> None:
+        self.backlog += 1
+        self.levels.append((t, percent))
 
     def on_event(self, kind: str, text: str, level: str) -> None:
         self.events.append((kind, level))
@@ -349,15 +378,29 @@ def test_episode_recording_rows_match_the_loop(episode_recording) -> None:
     others = [e for e in count.events if e[0] != "action"]
     assert len(others) < len(count.events)
     assert rows["/events"] == n_records + len(others) + 1
-    # The backlog line: one row per step, plus hold and jump for each step across which the
-    # backlog rose with a delivery in it (record k-1 -> k).
-    bl = [r["inputs"]["BL"] for r in summary.trace]
-    jumps = {k for k in count.delivery_steps if 0 < k < n_records and bl[k] > bl[k - 1]}
-    assert jumps  # the minute holds a delivery
-    assert rows["/plots/backlog/level"] == n_records + 2 * len(jumps) + 1
+    # The backlog line: one row per on_backlog call of the loop (+ the static style).
+    assert rows["/plots/backlog/level"] == count.backlog + 1
+    assert count.backlog > round(60.0 * 10)  # at least the observer rate (10 Hz) over 60 s
     assert rows["/world/robot/base_footprint"] == 1 + round(60.0 * 10)  # on_physics at 10 Hz
     assert rows["/world/cell/counter/boxes"] == 1
     verify(path)
+
+
+def test_episode_backlog_line_falls_between_deliveries_and_jumps_by_delta(
+        episode_recording) -> None:
+    path, count, summary = episode_recording
+    t, v = level_series(path)
+    sc = _scenario()
+    delta = 100.0 * sc.game.delta / sc.game.levels  # 50 %
+    assert v[0] == pytest.approx(summary.trace[0]["backlog_percent"], abs=100.0 / sc.game.levels)
+    step = np.diff(v)
+    rises = np.flatnonzero(step > 1e-9)
+    assert len(rises) == summary.deliveries >= 1
+    for k in rises:  # vertical: the level before and after the refill at one time
+        assert t[k + 1] == t[k]
+        assert v[k + 1] == pytest.approx(min(100.0, v[k] + delta), abs=1e-9)
+    assert (np.delete(step, rises) <= 1e-12).all()  # never rises between deliveries
+    assert (step < 0).sum() > len(step) / 2  # and mostly falls: the worker works
 
 
 def test_recording_does_not_change_the_episode(episode_recording) -> None:
@@ -461,31 +504,8 @@ def test_floor_is_clipped_to_the_cell_and_textures_are_grey() -> None:
     assert edge[0].size[0] == pytest.approx((12.5 - 9.0) / 2)  # cut at the plane's own edge
 
 
-def test_backlog_line_holds_then_jumps_at_a_delivery(tmp_path: Path) -> None:
-    path = tmp_path / "jump.rrd"
-    rec = R.Recorder(path, pose_hz=10.0, laser_hz=0.0)
-    world = FakeWorld()
-    rec.on_start(world)
-
-    def step(k: int, bl: int) -> None:
-        rec.on_spec_step({"step": k, "time": world.time, "inputs": {"BL": bl}, "outputs": {}})
-
-    def run(seconds: float) -> None:
-        for _ in range(round(seconds * 10)):
-            world.step(round(0.1 / world.model.opt.timestep))
-            rec.on_physics(world, world.time)
-
-    step(0, 10)
-    run(4.0)
-    rec.on_event("delivery", "deliverable_0 handed over to the worker")
-    t_delivery = world.time
-    run(2.0)
-    step(1, 25)  # +15 units across the step with the delivery: hold, then jump
-    run(3.0)
-    rec.on_event("delivery", "no deliverable in the satchel", "error")
-    run(1.0)
-    step(2, 24)  # fell: a straight segment, whatever the events
-    rec.on_end({})
+def level_series(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The ``/plots/backlog/level`` rows of a recording: times (s) and values (%), in order."""
     t, v = [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -494,10 +514,27 @@ def test_backlog_line_holds_then_jumps_at_a_delivery(tmp_path: Path) -> None:
                 b = chunk.to_record_batch()
                 t += list(b.column("sim_time").cast("int64").to_numpy() / 1e9)
                 v += [x[0] for x in b.column("Scalars:scalars").to_pylist()]
-    pct = [100 * u / 30 for u in (10, 10, 25, 25, 24)]
-    assert v == pytest.approx(pct)
-    assert t == pytest.approx([0.0, t_delivery - 1e-3, t_delivery, 6.0, 10.0], abs=2e-6)
-    assert read_rows(path)["/plots/backlog"] == 3 + 1  # the steps' own series is unchanged
+    order = np.argsort(t, kind="stable")  # chunks in file order; a jump's rows share a time
+    return np.asarray(t)[order], np.asarray(v)[order]
+
+
+def test_backlog_line_is_the_loops_samples_with_exact_jumps(tmp_path: Path) -> None:
+    path = tmp_path / "jump.rrd"
+    rec = R.Recorder(path, pose_hz=10.0, laser_hz=0.0)
+    count = _Count()
+    fake_episode([rec, count], steps=3, step_seconds=2.0, deliver_at=3.0)
+    t, v = level_series(path)
+    assert len(t) == count.backlog == len(count.levels)
+    assert t == pytest.approx([s[0] for s in count.levels], abs=2e-6)
+    assert v == pytest.approx([s[1] for s in count.levels])
+    assert t[0] == 0.0 and v[0] == 40.0
+    rises = np.flatnonzero(np.diff(v) > 0)
+    (k,) = rises  # one delivery: a vertical jump of delta at 3 s
+    assert t[k] == t[k + 1] == pytest.approx(3.0, abs=2e-6)
+    assert v[k + 1] - v[k] == pytest.approx(FAKE_DELTA)
+    assert (np.delete(np.diff(v), k) < 0).all()  # falls everywhere else: the worker works
+    # neither the spec steps nor the delivery event add rows to the line
+    assert read_rows(path)["/plots/backlog"] == 3 + 1
 
 
 def test_parked_person_is_hidden_not_drawn_under_the_floor(tmp_path: Path) -> None:

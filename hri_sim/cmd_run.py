@@ -58,6 +58,7 @@ def format_summary(s: Any) -> str:
         f"{s.worker_away_seconds:.0f} s",
         f"  backlog {s.backlog_min_percent:.1f} % .. {s.backlog_max_percent:.1f} %",
         f"  guarantee violations {g}, assumption violations {a}"
+        + (f", recovered steps {s.recovered_steps}" if s.recovered_steps else "")
         + (f", fallback steps {s.fallback_steps}" if s.fallback_steps else ""),
     ]
     for v in (*s.guarantee_violations[:5], *s.assumption_violations[:5]):

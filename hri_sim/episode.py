@@ -33,7 +33,8 @@ Observers (the recorder is one; every callback is optional):
   initial state): ``step``, ``time``, ``inputs`` (dict), ``outputs`` (``{"Go": int}``),
   ``backlog_percent``, ``action`` (the plan of the step now starting), ``duration`` (of the step
   that just ended), ``violations`` (tuple of monitor records as dicts), ``mode``
-  (``"strategy"``, ``"naive"``, ``"fallback"`` or ``"agent"`` for dm_env agents).
+  (``"strategy"``, ``"naive"``, ``"recovered"`` (the strategy's answer to a broken assumption,
+  back into its winning region), ``"fallback"`` or ``"agent"`` for dm_env agents).
 * ``on_event(kind, text, level)``: ``kind`` in ``action``, ``skill``, ``dropoff``, ``pickup``,
   ``delivery``, ``worker``, ``people``, ``executive``, ``monitor``, ``controller``; ``level`` in
   ``debug``, ``info``, ``warn``, ``error``.
@@ -42,9 +43,11 @@ Observers (the recorder is one; every callback is optional):
 The synthesized controller is ``synthesis.strategy.synthesize(task_spec.generate(params))``,
 solved once per parameters in a process and shared (each episode gets its own strategy memory);
 ``naive`` is :class:`hri_sim.naive.NaiveController`. After an assumption violation the
-synthesized strategy has no defined move; the episode then drives a fallback (return to the
-Inventory, keep the worker supplied) and restarts the strategy as soon as the inputs satisfy
-ENV_INIT again, and the monitors keep reporting.
+synthesized strategy first tries ``Strategy.recover``: a move that satisfies SYS_TRANS and
+returns the play to the winning region, after which the guarantee holds again while the
+assumptions do. Only when the play has left the winning region does the episode drive a fallback
+(return to the Inventory, keep the worker supplied) and restart the strategy as soon as the
+inputs satisfy ENV_INIT again. The monitors keep reporting throughout.
 """
 
 from __future__ import annotations
@@ -140,7 +143,9 @@ class EpisodeSummary:
         backlog_max_percent: Highest quantized backlog seen, percent.
         guarantee_violations: Monitor records of broken guarantees.
         assumption_violations: Monitor records of broken assumptions.
-        fallback_steps: Steps chosen by the fallback after an assumption violation.
+        recovered_steps: Steps where the strategy answered a broken assumption by moving back
+            into its winning region (``Strategy.recover``).
+        fallback_steps: Steps chosen by the fallback after the play left the winning region.
         worker_away_seconds: Time the worker was away.
         backlog_bounds_percent: The guarantee's bounds (BL > lower, BL <= upper), percent.
         trace: Every spec step (``SpecStepRecord.to_dict()``).
@@ -163,6 +168,7 @@ class EpisodeSummary:
     guarantee_violations: tuple[dict[str, Any], ...] = ()
     assumption_violations: tuple[dict[str, Any], ...] = ()
     fallback_steps: int = 0
+    recovered_steps: int = 0
     worker_away_seconds: float = 0.0
     backlog_bounds_percent: tuple[float, float] = (0.0, 100.0)
     trace: tuple[dict[str, Any], ...] = field(default=(), repr=False)
@@ -588,6 +594,7 @@ class Episode:
             assumption_violations=tuple(v.to_dict() for v in violations
                                         if v.kind == "assumption"),
             fallback_steps=sum(1 for r in self.records if r.mode == "fallback"),
+            recovered_steps=sum(1 for r in self.records if r.mode == "recovered"),
             worker_away_seconds=round(self.worker_away, 6),
             backlog_bounds_percent=(100.0 * self.params.bl_min_exclusive / self.params.levels,
                                     100.0 * self.params.bl_max / self.params.levels),
@@ -629,7 +636,10 @@ class _Driver:
         if not self.broken:
             try:
                 return dict(self.controller.move(inputs)), self.mode
-            except (AssumptionViolation, RuntimeError) as e:
+            except AssumptionViolation as e:
+                recovered = self._recover(inputs, e)
+                return recovered if recovered is not None else self._break(inputs, e)
+            except RuntimeError as e:
                 return self._break(inputs, e)
         if int(inputs["RS"]) == 0 and not inputs["HF"]:
             try:
@@ -642,6 +652,25 @@ class _Driver:
                 self.episode._emit("controller", "strategy restarted from ENV_INIT", "warn")
                 return out, self.mode
         return _fallback(inputs, self.episode.params), "fallback"
+
+    def _recover(self, inputs: Mapping[str, Any], e: AssumptionViolation
+                 ) -> tuple[dict[str, int], str] | None:
+        """The strategy's own answer to a broken assumption, if it can get back into Z.
+
+        ``Strategy.recover`` picks a SYS_TRANS move into the winning region, from where the
+        guarantee holds again as long as the environment keeps its assumptions; None when the
+        play has left the winning region (or the controller cannot recover, e.g. naive).
+        """
+        recover = getattr(self.controller, "recover", None)
+        if recover is None:
+            return None
+        try:
+            out = dict(recover(inputs))
+        except ValueError:
+            return None
+        self.episode._emit("controller", f"assumption broken ({e.clause.describe()}); the "
+                           "strategy continues from its winning region", "warn")
+        return out, "recovered"
 
     def _break(self, inputs: Mapping[str, Any], e: Exception) -> tuple[dict[str, int], str]:
         if not self.broken:

@@ -121,6 +121,20 @@ def test_faults_are_reported_as_assumption_violations() -> None:
     assert s.spec_steps >= 3  # the run goes on after the violation (fallback)
 
 
+def test_strategy_recovers_from_a_person_blocking_two_steps() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 50.0\n[people]\nrate_per_step = 0.5\n"
+               "[faults]\nenabled = true\nlong_block_prob = 1.0\n", "long_block.toml")
+    tape = Tape()
+    s = run_episode(sc, seed=1, duration=300.0, observers=[tape])
+    assert any("Φd2" in v["label"] for v in s.assumption_violations)  # the fault happened
+    assert s.recovered_steps > 0  # and the strategy answered it from its winning region
+    recovered = [r for r in tape.records if r.mode == "recovered"]
+    assert len(recovered) == s.recovered_steps
+    assert any(k == "controller" and "continues from its winning region" in text
+               for k, text, _ in tape.events)
+    assert s.guarantee_violations == ()  # Φd2 broken alone never costs a guarantee here
+
+
 def test_break_during_the_pickup_waits_and_resumes() -> None:
     sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
                "breaks = [{ start = 39.0, duration = 60.0 }]\n", "break_at_pickup.toml")

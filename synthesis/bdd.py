@@ -129,3 +129,41 @@ def kit_for(manager: BDDManager) -> Kit:
         return manager.let(both, u)
 
     return Kit(manager, backend, and_exists, or_forall, swap)
+
+
+# --------------------------------------------------------------------------- queries shared by
+# strategy extraction and counterstrategies
+
+
+def holds(manager: BDDManager, bits: Mapping[str, bool], u: Any) -> bool:
+    """Whether the full assignment `bits` of u's support satisfies `u`."""
+    return manager.let(bits, u) == manager.true  # type: ignore[attr-defined]
+
+
+def first_layer(manager: BDDManager, layers: Sequence[Any], bits: Mapping[str, bool]) -> int:
+    """Least index of an increasing sequence of sets that holds the state (-1 if none).
+
+    Binary search: fixpoint iterates grow monotonically, so membership is monotone in the index.
+    """
+    if not layers or not holds(manager, bits, layers[-1]):
+        return -1
+    lo, hi = 0, len(layers) - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if holds(manager, bits, layers[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+def lexmin(manager: BDDManager, u: Any, order: Sequence[str]) -> Any:
+    """Keeps, for every valuation of the other bits, the lexicographically least `order` bits."""
+    false = manager.false  # type: ignore[attr-defined]
+    for k, b in enumerate(order):
+        if u == false:
+            return u
+        vb = manager.var(b)
+        can0 = manager.exist(order[k:], u & ~vb)
+        u = u & (~vb | ~can0)
+    return u

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
+from synthesis.bdd import first_layer, holds, lexmin
 from synthesis.encoding import BDD
 from synthesis.explicit_eval import Enumerator, compile_mask, with_ranges
 from synthesis.fixpoint import Solution, realizable, solve
@@ -227,29 +228,15 @@ class _EnvPlayer:
 
     def member(self, bits: Mapping[str, bool], u: BDD) -> bool:
         """Whether the state (a full bit assignment) lies in `u`."""
-        return self.bdd.let(bits, u) == self.bdd.true
+        return holds(self.bdd, bits, u)
 
     def layer(self, layers: Sequence[BDD], bits: Mapping[str, bool]) -> int:
         """Least index whose iterate holds the state (-1 if none); binary search."""
-        if not layers or not self.member(bits, layers[-1]):
-            return -1
-        lo, hi = 0, len(layers) - 1
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if self.member(bits, layers[mid]):
-                hi = mid
-            else:
-                lo = mid + 1
-        return lo
+        return first_layer(self.bdd, layers, bits)
 
     def lexmin(self, u: BDD, order: Sequence[str]) -> BDD:
         """Keeps, for every valuation of the other bits, the lexicographically least `order`."""
-        bdd = self.bdd
-        for k, b in enumerate(order):
-            vb = bdd.var(b)
-            can0 = bdd.exist(order[k:], u & ~vb)
-            u = u & (~vb | ~can0)
-        return u
+        return lexmin(self.bdd, u, order)
 
     def pick(self, u: BDD, bits: Sequence[str]) -> dict[str, bool]:
         """One satisfying assignment of `bits` (u must not be FALSE)."""

@@ -24,18 +24,19 @@ from typing import Any
 
 from synthesis.bdd import BDDManager
 from synthesis.encoding import BDD, Encoding
-from synthesis.spec import Clause, Section, Spec, SpecError, Valuation, variables_of
+from synthesis.spec import (
+    SLUGS_HEADER,
+    Clause,
+    Section,
+    Spec,
+    SpecError,
+    Valuation,
+    variables_of,
+)
 
 __all__ = ["Game", "GameStats", "check_sections", "compile_spec"]
 
-_SECTION_TITLES: dict[Section, str] = {
-    "env_init": "ENV_INIT",
-    "sys_init": "SYS_INIT",
-    "env_safety": "ENV_TRANS",
-    "sys_safety": "SYS_TRANS",
-    "env_prog": "ENV_LIVENESS",
-    "sys_prog": "SYS_LIVENESS",
-}
+_SECTION_TITLES = SLUGS_HEADER  # section -> Slugs header, e.g. env_safety -> ENV_TRANS
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from synthesis.bdd import first_layer, holds, lexmin
 from synthesis.encoding import BDD
 from synthesis.explicit import ExplicitStrategy
 from synthesis.explicit_eval import compile_clauses, range_clause, with_ranges
@@ -157,21 +158,11 @@ class Transducer:
     # ------------------------------------------------------------------ ranks
 
     def _member(self, s_bits: Mapping[str, bool], u: BDD) -> bool:
-        return self.bdd.let(s_bits, u) == self.bdd.true
+        return holds(self.bdd, s_bits, u)
 
     def rank(self, j: int, s_bits: Mapping[str, bool]) -> int:
         """Least r with the state in ``y_layers[j][r]`` (binary search; -1 outside Z)."""
-        layers = self.solution.y_layers[j]
-        lo, hi = 0, len(layers) - 1
-        if hi < 0 or not self._member(s_bits, layers[hi]):
-            return -1
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if self._member(s_bits, layers[mid]):
-                hi = mid
-            else:
-                lo = mid + 1
-        return lo
+        return first_layer(self.bdd, self.solution.y_layers[j], s_bits)
 
     def persist_index(self, j: int, r: int, s_bits: Mapping[str, bool]) -> int:
         """Least assumption i with the state in ``x_layers[j][r][i]``."""
@@ -286,15 +277,7 @@ class Transducer:
 
     def _lexmin(self, u: BDD, order: Sequence[str] | None = None) -> BDD:
         """Keeps, for every valuation of the other bits, the lexicographically least `order`."""
-        order = self.y_order if order is None else order
-        bdd = self.bdd
-        for k, b in enumerate(order):
-            if u == bdd.false:
-                return u
-            vb = bdd.var(b)
-            can0 = bdd.exist(order[k:], u & ~vb)
-            u = u & (~vb | ~can0)
-        return u
+        return lexmin(self.bdd, u, self.y_order if order is None else order)
 
     def recovery(self, s_bits: Mapping[str, bool], j: int, x_bits: Mapping[str, bool]
                  ) -> tuple[dict[str, bool], bool] | None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import ctypes.util
 import math
 import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -170,29 +171,112 @@ class CellIndex:
         )
 
 
+# MuJoCo mjtGeom values (stable since MuJoCo 2.x) -> the kind names of GeomShape.
+_GEOM_KINDS = {0: "plane", 2: "sphere", 3: "capsule", 4: "ellipsoid", 5: "cylinder", 6: "box",
+               7: "mesh"}
+_TEXTURED_RGB = (0.62, 0.62, 0.62)  # neutral grey for textured geoms (textures are not drawn)
+
+
 @dataclass(frozen=True)
-class GeomInfo:
-    """Static description of one geom for the recorder (sizes in MuJoCo's convention).
+class GeomShape:
+    """One visual MuJoCo geom, described in its body's frame.
 
     Attributes:
-        name: Full geom name ("" if unnamed).
-        body: Name of the body it belongs to ("world" for static geoms).
-        type: MuJoCo type name: plane, sphere, capsule, ellipsoid, cylinder, box.
-        size: MuJoCo size (3,) (half sizes / radius, half length).
-        pos: Position in the body frame (3,).
-        quat: Orientation in the body frame, wxyz (4,).
-        rgba: Colour (4,).
-        group: Visibility group (0 cell, 1 people, 2 robot visual, 3 robot collision).
+        name: Geom name (``geom<id>`` when unnamed).
+        body: Name of the body the geom is attached to (``world`` for the world body).
+        kind: One of ``box``, ``sphere``, ``capsule``, ``cylinder``, ``ellipsoid``, ``plane``,
+            ``mesh``.
+        size: MuJoCo ``geom_size`` (3 floats, metres; meaning depends on ``kind``).
+        pos: Position in the body frame (3 floats, metres).
+        quat: Orientation in the body frame, MuJoCo order (w, x, y, z).
+        rgba: Colour, 4 floats in [0, 1]: the material's colour when the geom has one, a
+            neutral grey (with the material's alpha) when that material is textured.
+        vertices: Mesh vertices (n, 3) in the geom frame, only for ``mesh``.
+        faces: Mesh triangles (m, 3) as vertex indices, only for ``mesh``.
+        aabb: Bounding box in the geom frame, MuJoCo ``geom_aabb``: centre (3) then half sizes
+            (3), metres; None when the model has no ``geom_aabb``.
     """
 
     name: str
     body: str
-    type: str
+    kind: str
     size: tuple[float, float, float]
     pos: tuple[float, float, float]
     quat: tuple[float, float, float, float]
     rgba: tuple[float, float, float, float]
-    group: int
+    vertices: np.ndarray | None = None
+    faces: np.ndarray | None = None
+    aabb: tuple[float, ...] | None = None
+
+
+def model_geometry(model: mujoco.MjModel, groups: Sequence[int] = (0, 1, 2)) -> list[GeomShape]:
+    """Describes every visible geom of a MuJoCo model.
+
+    Works on any ``mujoco.MjModel``: only ``geom_*``, ``mat_rgba``, ``mesh_*`` and names are
+    read (textured materials are drawn a neutral grey). Geoms whose group is not in ``groups``
+    (MuJoCo's viewer shows groups 0-2 by default; collision-only geoms usually sit in group 3)
+    or whose alpha is 0 are left out, as are height fields and SDFs.
+
+    Args:
+        model: A ``mujoco.MjModel``.
+        groups: Geom groups to include.
+
+    Returns:
+        One ``GeomShape`` per visible geom, in model order.
+    """
+    shapes = []
+    for g in range(model.ngeom):
+        kind = _GEOM_KINDS.get(int(model.geom_type[g]))
+        if kind is None or int(model.geom_group[g]) not in groups:
+            continue
+        rgba = model.geom_rgba[g]
+        mat = int(model.geom_matid[g])
+        if mat >= 0:
+            rgba = model.mat_rgba[mat]
+            if np.any(np.asarray(model.mat_texid[mat]) >= 0):
+                rgba = (*_TEXTURED_RGB, float(rgba[3]))
+        if float(rgba[3]) <= 0.0:
+            continue
+        vertices = faces = None
+        if kind == "mesh":
+            m = int(model.geom_dataid[g])
+            v0, nv = int(model.mesh_vertadr[m]), int(model.mesh_vertnum[m])
+            f0, nf = int(model.mesh_faceadr[m]), int(model.mesh_facenum[m])
+            vertices = np.array(model.mesh_vert[v0:v0 + nv], dtype=np.float32)
+            faces = np.array(model.mesh_face[f0:f0 + nf], dtype=np.uint32)
+        shapes.append(GeomShape(
+            name=model_name(model, "geom", g),
+            body=model_name(model, "body", int(model.geom_bodyid[g])),
+            kind=kind, size=_floats(model.geom_size[g]), pos=_floats(model.geom_pos[g]),
+            quat=_floats(model.geom_quat[g]), rgba=_floats(rgba), vertices=vertices, faces=faces,
+            aabb=_floats(model.geom_aabb[g]) if hasattr(model, "geom_aabb") else None))
+    return shapes
+
+
+def model_name(model: mujoco.MjModel, kind: str, i: int) -> str:
+    """Name of body or geom `i` (``geom<i>`` / ``body<i>`` when unnamed, ``world`` for body 0)."""
+    named = model.body(i) if kind == "body" else model.geom(i)
+    return named.name or (f"{kind}{i}" if i or kind == "geom" else "world")
+
+
+def _floats(a: Iterable[float]) -> tuple[float, ...]:
+    return tuple(float(x) for x in a)
+
+
+def moving_bodies(model: mujoco.MjModel) -> np.ndarray:
+    """Returns a bool array: True for bodies whose pose can change (joint or mocap in chain)."""
+    moving = np.zeros(model.nbody, dtype=bool)
+    for b in range(1, model.nbody):  # parents come before children in MuJoCo
+        own = int(model.body_dofnum[b]) > 0 or int(model.body_mocapid[b]) >= 0
+        moving[b] = own or moving[int(model.body_parentid[b])]
+    return moving
+
+
+def root_body(model: mujoco.MjModel, b: int) -> int:
+    """The ancestor of body `b` that is a child of the world body (0 for the world itself)."""
+    while b != 0 and int(model.body_parentid[b]) != 0:
+        b = int(model.body_parentid[b])
+    return b
 
 
 class World:
@@ -597,21 +681,9 @@ class World:
         """Returns (body names, world positions (n, 3), quaternions wxyz (n, 4)), world excluded."""
         return (self.index.body_names, self.data.xpos[1:].copy(), self.data.xquat[1:].copy())
 
-    def geoms(self) -> tuple[GeomInfo, ...]:
-        """Returns a static description of every geom (for the recorder)."""
-        m = self.model
-        out = []
-        for g in range(m.ngeom):
-            b = int(m.geom_bodyid[g])
-            out.append(GeomInfo(
-                name=m.geom(g).name, body=m.body(b).name or "world",
-                type=mujoco.mjtGeom(int(m.geom_type[g])).name.removeprefix("mjGEOM_").lower(),
-                size=tuple(float(v) for v in m.geom_size[g]),
-                pos=tuple(float(v) for v in m.geom_pos[g]),
-                quat=tuple(float(v) for v in m.geom_quat[g]),
-                rgba=tuple(float(v) for v in m.geom_rgba[g]),
-                group=int(m.geom_group[g])))
-        return tuple(out)
+    def geoms(self) -> tuple[GeomShape, ...]:
+        """Static description of every visible geom (groups 0-2), for the recorder."""
+        return tuple(model_geometry(self.model))
 
     def close(self) -> None:
         """Frees renderers."""

@@ -205,7 +205,7 @@ def test_body_poses_and_geoms_for_the_recorder(world: World) -> None:
     assert "hsrb/base_footprint" in names
     np.testing.assert_allclose(np.linalg.norm(quat, axis=1), 1.0, atol=1e-9)
     geoms = world.geoms()
-    assert {g.type for g in geoms} >= {"plane", "box", "capsule", "cylinder"}
+    assert {g.kind for g in geoms} >= {"plane", "box", "capsule", "cylinder"}
     assert any(g.name == "counter/top" for g in geoms)
 
 

@@ -61,7 +61,7 @@ def compile_expr(e: Expr) -> CheckFn:
     return explicit_eval.compile_expr(e, filename=_NAME)
 
 
-format_expr = explicit_eval.format_formula
+format_expr = explicit_eval.format_compact
 """Structured-Slugs text of an expression (used when a clause has no source text)."""
 
 

@@ -51,7 +51,7 @@ __all__ = [
     "compile_mask",
     "conjoin",
     "evaluate_iterative",
-    "format_formula",
+    "format_compact",
     "legal_assignments",
     "range_clause",
     "variable_order",
@@ -342,7 +342,7 @@ _PREC = {"<->": 1, "->": 2, "^": 3, "|": 4, "&": 5}
 _CMP_PREC, _ADD_PREC, _NOT_PREC, _ATOM_PREC = 6, 7, 9, 10
 
 
-def format_formula(e: Expr) -> str:
+def format_compact(e: Expr) -> str:
     """Structured-Slugs text of a formula with as few parentheses as precedence allows.
 
     For messages (a clause without source text). Binary connectives group from the left, so

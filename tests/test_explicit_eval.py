@@ -18,7 +18,7 @@ from synthesis.explicit_eval import (
     compile_mask,
     conjoin,
     evaluate_iterative,
-    format_formula,
+    format_compact,
     legal_assignments,
     variable_order,
 )
@@ -199,19 +199,19 @@ def test_conjoin() -> None:
 @SETTINGS
 @given(_formulas(st.integers(0, 20)), VALS, VALS)
 def test_format_formula_reads_back_with_the_same_meaning(e: Expr, cur: dict, nxt: dict) -> None:
-    text = format_formula(e)
+    text = format_compact(e)
     back = parse_formula(text, SPEC)
     assert bool(evaluate(back, cur, nxt)) == bool(evaluate(e, cur, nxt)), text
 
 
 def test_format_formula_uses_few_parentheses() -> None:
     e = BinOp("->", BinOp("|", Var("a"), Var("b")), BinOp("&", Var("c", True), Not(Var("d"))))
-    assert format_formula(e) == "a | b -> c' & !d"
-    assert format_formula(BinOp("^", BinOp("|", Var("a"), Var("b")), Var("c"))) == "a | b ^ c"
-    assert format_formula(BinOp("|", BinOp("^", Var("a"), Var("b")), Var("c"))) == "(a ^ b) | c"
-    assert format_formula(Not(Compare("=", Add(Var("x"), IntConst(1)), IntConst(-2)))) \
+    assert format_compact(e) == "a | b -> c' & !d"
+    assert format_compact(BinOp("^", BinOp("|", Var("a"), Var("b")), Var("c"))) == "a | b ^ c"
+    assert format_compact(BinOp("|", BinOp("^", Var("a"), Var("b")), Var("c"))) == "(a ^ b) | c"
+    assert format_compact(Not(Compare("=", Add(Var("x"), IntConst(1)), IntConst(-2)))) \
         == "!(x + 1 = -2)"
-    assert len(format_formula(_deep(5000)[0])) == 5001
+    assert len(format_compact(_deep(5000)[0])) == 5001
 
 
 # --------------------------------------------------------------------------- enumeration

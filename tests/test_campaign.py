@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from shared_data import REFERENCE
 
 from hri_sim import cmd_campaign
 from hri_sim.campaign import (
@@ -24,8 +25,6 @@ from hri_sim.testing import episode_count, physics_available
 
 ROOT = Path(__file__).resolve().parents[1]
 RANDOMIZED = ROOT / "scenarios" / "randomized.toml"
-SHARED = ROOT.parent / "shared"
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 HAS_EPISODE = physics_available()
 
 pytestmark = pytest.mark.skipif(not RANDOMIZED.exists(), reason="scenarios/randomized.toml missing")

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from shared_data import EXAMPLES, SHARED, require
 
 from synthesis import check
 from synthesis.check import Machine, VerifyResult, load_machine, verify
@@ -38,14 +39,10 @@ from synthesis.spec import (
     evaluate,
 )
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-EXAMPLES = SHARED / "benchmarks" / "slugs-examples"
-
 
 def need_shared() -> Path:
     """The shared reference folder, or skip."""
-    if not EXAMPLES.is_dir():
-        pytest.skip(f"{EXAMPLES} not available")
+    require(EXAMPLES)
     return SHARED
 
 

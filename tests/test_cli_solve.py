@@ -8,11 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from shared_data import REFERENCE
 
 from synthesis.cli import main
-
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 
 REALIZABLE = """[INPUT]
 a

@@ -10,7 +10,8 @@ from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from test_check import EXAMPLES, SHARED, need_shared, random_specs
+from shared_data import REFERENCE
+from test_check import EXAMPLES, need_shared, random_specs
 
 from synthesis.check import verify_counter
 from synthesis.cli import main
@@ -19,8 +20,6 @@ from synthesis.fixpoint import realizable, solve
 from synthesis.game import compile_spec
 from synthesis.parser import parse_file, parse_formula, parse_structured
 from synthesis.spec import Clause, Spec
-
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 
 
 def _unrealizable_examples() -> list[str]:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import json
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_data import REFERENCE
 
 from hri_sim.monitors import Monitor, compile_expr, default_response_bound, format_expr
 from hri_sim.task_spec import WorkCellParams, generate
@@ -24,9 +24,6 @@ from synthesis.spec import (
     Variable,
     evaluate,
 )
-
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 
 
 @pytest.fixture(scope="module")

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from shared_data import EXAMPLES
 
 from synthesis.parser import (
     SpecSyntaxError,
@@ -39,8 +40,6 @@ from synthesis.spec import (
     evaluate,
 )
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-EXAMPLES = SHARED / "benchmarks" / "slugs-examples"
 CORRIDOR = Path(__file__).resolve().parents[1] / "synthesis" / "examples" / \
     "corridor.structuredslugs"
 

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 import pytest
+from shared_data import EXAMPLES, REFERENCE
 
 from synthesis.corridor import corridor
 from synthesis.fixpoint import (
@@ -30,10 +31,6 @@ from synthesis.spec import (
     Var,
     Variable,
 )
-
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-EXAMPLES = SHARED / "benchmarks" / "slugs-examples"
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 
 
 def _need(path: Path) -> None:

@@ -13,7 +13,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as hst
 from hypothesis.strategies import composite
-from test_check import EXAMPLES, SHARED, _formula, brute_verify, need_shared, random_specs
+from shared_data import REFERENCE
+from test_check import EXAMPLES, _formula, brute_verify, need_shared, random_specs
 
 from synthesis import check
 from synthesis.check import Enumerator, load_machine, verify
@@ -27,8 +28,6 @@ from synthesis.strategy import (
     explicit,
     synthesize,
 )
-
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
 
 
 def _realizable_examples() -> list[str]:

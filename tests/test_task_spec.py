@@ -6,6 +6,7 @@ import random
 from pathlib import Path
 
 import pytest
+from shared_data import REFERENCE, require
 
 from hri_sim.task_spec import (
     Analysis,
@@ -20,14 +21,9 @@ from hri_sim.task_spec import (
 )
 from synthesis.spec import SECTIONS, SLUGS_HEADER, Spec, evaluate, variables_of
 
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-REFERENCE = SHARED / "reference" / "work_delivery_n3.structuredslugs"
-
 
 def _reference_path() -> Path:
-    if not REFERENCE.exists():
-        pytest.skip(f"reference file not available at {REFERENCE}")
-    return REFERENCE
+    return require(REFERENCE)
 
 
 def _reference_lines() -> dict[str, list[str]]:

@@ -220,20 +220,17 @@ def test_the_detectors_view_goes_to_perception_in_the_recording(tmp_path: Path) 
     assert rows.get("/plots/perception/worker", 0) >= rows["/perception/worker"]
 
 
-def test_the_workers_arm_really_moves_and_carries_what_she_holds() -> None:
+def test_the_workers_arm_really_moves() -> None:
     from hri_sim.cell.humans import ARM_REST
     from hri_sim.cell.world import WORKER_SEATED, World
 
     w = World()
-    held = [i for i in w.layout.work_items if "hold" in w.item_welds(i)]
-    assert held, "she starts with completed work in her hand"
-    hand0, item0 = w.worker_hand_position(), w.item_position(held[0])
+    assert w.worker_item() is None, "she starts with empty hands (her work lies on the desk)"
+    hand0 = w.worker_hand_position()
     w.set_worker_joint_targets({**WORKER_SEATED, **ARM_REST})
     w.step(1000)  # 2 s
-    hand1, item1 = w.worker_hand_position(), w.item_position(held[0])
-    moved = hand1 - hand0
+    moved = w.worker_hand_position() - hand0
     assert np.linalg.norm(moved) > 0.2  # the arm pulled back toward her
-    assert np.linalg.norm((item1 - item0) - moved) < 0.02  # the item came along in her hand
     w.set_worker_joint_targets(WORKER_SEATED)
     w.step(1000)
     assert np.linalg.norm(w.worker_hand_position() - hand0) < 0.01  # and out again

@@ -185,7 +185,7 @@ def test_counter_contact_shows_in_wrist_force(world: World) -> None:
 
 
 def test_grasp_needs_the_fingers_on_the_item_and_a_free_hand(world: World) -> None:
-    assert not world.grasp("work_1")  # on the counter, far from the hand
+    assert not world.grasp("work_1")  # on her desk, far from the hand
     assert world.holding() is None
     world.robot.set_arm_targets(REACH)
     world.step(1500)
@@ -207,14 +207,16 @@ def test_no_grasp_weld_exists_and_pose_writes_are_counted(world: World) -> None:
     world.reset()
     assert world.teleports == 0
     places = world.item_places()
-    assert places == {"work_0": "worker_hand", "work_1": "counter",
+    assert places == {"work_0": "desk", "work_1": "desk",
                       "deliverable_0": "satchel", "deliverable_1": "satchel"}
 
 
-def test_items_start_in_tray_hand_and_counter_and_ride_along(world: World) -> None:
-    assert world.item_welds("work_0") == ("hold",)
-    hand = world.worker_hand_position()
-    assert np.linalg.norm(world.item_position("work_0")[:2] - hand[:2]) < 0.02
+def test_items_start_in_tray_and_on_her_desk_and_ride_along(world: World) -> None:
+    assert world.item_welds("work_0") == () and world.worker_item() is None  # her hands empty
+    for k, name in enumerate(world.layout.work_items):
+        slot = world.desk_slot_position(k)
+        assert np.linalg.norm(world.item_position(name)[:2] - slot[:2]) < 1e-6
+        assert world.item_place(name) == "desk"
     assert world.in_satchel("deliverable_0") and world.item_welds("deliverable_0") == ()
     start = world.item_position("deliverable_0")
     world.robot.set_base_velocity(0.22, 0.0, 0.0)  # accelerate, cruise, brake: by contact alone

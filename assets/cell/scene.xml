@@ -71,6 +71,9 @@
         <geom type="capsule" contype="0" conaffinity="2" group="1" rgba="0.69999999999999996 0.34999999999999998 0.29999999999999999 1"/>
         <position kp="400" dampratio="1"/>
       </default>
+      <default class="worker/pad">
+        <geom type="box" contype="0" conaffinity="1" condim="4" group="1" size="0.02 0.014999999999999999 0.0030000000000000001" friction="1.5 0.050000000000000003 0.001" solref="0.0040000000000000001 1" rgba="0.90000000000000002 0.75 0.65000000000000002 1"/>
+      </default>
     </default>
     <default class="work_0/"/>
     <default class="work_1/"/>
@@ -215,10 +218,7 @@
     <body mocap="true" pos="4.8999999999999995 0 0" name="worker/">
       <body name="worker/pelvis" pos="0.050000000000000003 0 0.55000000000000004" gravcomp="1">
         <joint name="worker/rise" class="worker/worker" type="slide" axis="0 0 1" range="0 0.41999999999999998"/>
-        <inertial pos="0 0 0.29999999999999999" mass="30" diaginertia="1 1 1"/>
-        <geom name="worker/torso" class="worker/worker" size="0.16" fromto="0 0 0.10000000000000001 0.029999999999999999 0 0.5"/>
-        <geom name="worker/head" class="worker/worker" type="sphere" size="0.11" pos="0.01 0 0.75" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
-        <geom name="worker/arm_left" class="worker/worker" size="0.044999999999999998" fromto="0.01 0.22 0.56999999999999995 -0.34999999999999998 0.20000000000000001 0.25"/>
+        <inertial pos="0 0 0.050000000000000003" mass="12" diaginertia="0.29999999999999999 0.29999999999999999 0.29999999999999999"/>
         <body name="worker/thigh_left" pos="0 0.10000000000000001 0" gravcomp="1">
           <joint name="worker/hip_left" class="worker/worker" range="-0.29999999999999999 1.8" ref="1.5707963"/>
           <inertial pos="-0.20000000000000001 0 0" mass="8" diaginertia="0.02 0.10000000000000001 0.10000000000000001"/>
@@ -239,18 +239,39 @@
             <geom name="worker/shin_right" class="worker/worker" size="0.059999999999999998" fromto="0 0 0 0 0 -0.44" rgba="0.20000000000000001 0.20000000000000001 0.29999999999999999 1"/>
           </body>
         </body>
-        <body name="worker/upper_arm_right" pos="0.01 -0.22 0.56999999999999995" gravcomp="1">
-          <joint name="worker/shoulder" class="worker/worker" range="-1.5 0.59999999999999998"/>
-          <inertial pos="-0.13 0 -0.10000000000000001" mass="2" diaginertia="0.02 0.02 0.0050000000000000001"/>
-          <geom name="worker/upper_arm_right" class="worker/worker" size="0.044999999999999998" fromto="0 0 0 -0.26000000000000001 0.02 -0.20000000000000001"/>
-          <body name="worker/forearm_right" pos="-0.26000000000000001 0.02 -0.20000000000000001" gravcomp="1">
-            <joint name="worker/elbow" class="worker/worker" range="-0.29999999999999999 2"/>
-            <inertial pos="-0.20000000000000001 0 0" mass="1.5" diaginertia="0.01 0.01 0.0030000000000000001"/>
-            <geom name="worker/forearm_right" class="worker/worker" size="0.040000000000000001" fromto="0 0 0 -0.40000000000000002 0.050000000000000003 -0.02"/>
-            <body name="worker/hand" pos="-0.46000000000000002 0.050000000000000003 -0.032000000000000001" gravcomp="1">
-              <inertial pos="0 0 0" mass="0.40000000000000002" diaginertia="0.001 0.001 0.001"/>
-              <geom name="worker/palm_right" class="worker/worker" type="box" contype="1" conaffinity="3" size="0.059999999999999998 0.044999999999999998 0.012" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
-              <site name="worker/hand_site" class="worker/" group="5" pos="0 0 0.012" size="0.02"/>
+        <body name="worker/chest" gravcomp="1">
+          <joint name="worker/waist" class="worker/worker" axis="0 -1 0" range="-0.20000000000000001 1.3999999999999999"/>
+          <inertial pos="0 0 0.29999999999999999" mass="18" diaginertia="0.69999999999999996 0.69999999999999996 0.69999999999999996"/>
+          <geom name="worker/torso" class="worker/worker" size="0.16" fromto="0 0 0.10000000000000001 0.029999999999999999 0 0.5"/>
+          <geom name="worker/head" class="worker/worker" type="sphere" size="0.11" pos="0.01 0 0.75" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
+          <geom name="worker/arm_left" class="worker/worker" size="0.044999999999999998" fromto="0.01 0.22 0.56999999999999995 -0.34999999999999998 0.20000000000000001 0.25"/>
+          <body name="worker/upper_arm_right" pos="0.01 -0.22 0.56999999999999995" gravcomp="1">
+            <joint name="worker/shoulder_in" class="worker/worker" axis="0 0 1" range="-0.5 1.2"/>
+            <joint name="worker/shoulder" class="worker/worker" range="-1.5 1.2"/>
+            <inertial pos="-0.13 0 -0.10000000000000001" mass="2" diaginertia="0.02 0.02 0.0050000000000000001"/>
+            <geom name="worker/upper_arm_right" class="worker/worker" size="0.044999999999999998" fromto="0 0 0 -0.26000000000000001 0.02 -0.20000000000000001"/>
+            <body name="worker/forearm_right" pos="-0.26000000000000001 0.02 -0.20000000000000001" gravcomp="1">
+              <joint name="worker/elbow" class="worker/worker" range="-0.59999999999999998 2.2999999999999998"/>
+              <inertial pos="-0.20000000000000001 0 0" mass="1.5" diaginertia="0.01 0.01 0.0030000000000000001"/>
+              <geom name="worker/forearm_right" class="worker/worker" size="0.035000000000000003" fromto="0 0 0 -0.37 0.045999999999999999 -0.017999999999999999"/>
+              <body name="worker/hand" pos="-0.46000000000000002 0.050000000000000003 -0.032000000000000001" gravcomp="1">
+                <joint name="worker/wrist" class="worker/worker" pos="0.059999999999999998 0 0" range="-1.7 1"/>
+                <joint name="worker/twist" class="worker/worker" axis="1 0 0" range="-1.8999999999999999 1.8999999999999999"/>
+                <inertial pos="0 0 0" mass="0.40000000000000002" diaginertia="0.001 0.001 0.001"/>
+                <geom name="worker/palm_right" class="worker/worker" type="box" size="0.059999999999999998 0.044999999999999998 0.012" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
+                <site name="worker/hand_site" class="worker/" group="5" pos="0 0 0.012" size="0.02"/>
+                <site name="worker/grip_site" class="worker/" group="5" pos="-0.10000000000000001 0 0" size="0.014999999999999999"/>
+                <body name="worker/pad_a" pos="-0.10000000000000001 0 0.029999999999999999" gravcomp="1">
+                  <joint name="worker/pad_a" class="worker/" type="slide" axis="0 0 -1" range="0 0.029999999999999999" armature="0.01" damping="5"/>
+                  <inertial pos="0 0 0" mass="0.02" diaginertia="1.0000000000000001e-05 1.0000000000000001e-05 1.0000000000000001e-05"/>
+                  <geom name="worker/pad_a" class="worker/pad"/>
+                </body>
+                <body name="worker/pad_b" pos="-0.10000000000000001 0 -0.029999999999999999" gravcomp="1">
+                  <joint name="worker/pad_b" class="worker/" type="slide" axis="0 0 1" range="0 0.029999999999999999" armature="0.01" damping="5"/>
+                  <inertial pos="0 0 0" mass="0.02" diaginertia="1.0000000000000001e-05 1.0000000000000001e-05 1.0000000000000001e-05"/>
+                  <geom name="worker/pad_b" class="worker/pad"/>
+                </body>
+              </body>
             </body>
           </body>
         </body>
@@ -273,21 +294,7 @@
       <geom name="deliverable_1/folder" class="deliverable_1/" type="box" contype="1" conaffinity="3" size="0.012 0.089999999999999997 0.070000000000000007" friction="1 0.02 0.001" mass="0.29999999999999999" solref="0.0050000000000000001 1" rgba="0.20000000000000001 0.59999999999999998 0.29999999999999999 1"/>
     </body>
   </worldbody>
-  <contact>
-    <exclude name="//unnamed_contact_0" body1="worker/" body2="work_0/"/>
-    <exclude name="//unnamed_contact_1" body1="worker/hand" body2="work_0/"/>
-    <exclude name="//unnamed_contact_2" body1="worker/" body2="work_1/"/>
-    <exclude name="//unnamed_contact_3" body1="worker/hand" body2="work_1/"/>
-    <exclude name="//unnamed_contact_4" body1="worker/" body2="deliverable_0/"/>
-    <exclude name="//unnamed_contact_5" body1="worker/hand" body2="deliverable_0/"/>
-    <exclude name="//unnamed_contact_6" body1="worker/" body2="deliverable_1/"/>
-    <exclude name="//unnamed_contact_7" body1="worker/hand" body2="deliverable_1/"/>
-  </contact>
   <equality>
-    <weld name="hold_work_0" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="work_0/"/>
-    <weld name="hold_work_1" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="work_1/"/>
-    <weld name="hold_deliverable_0" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="deliverable_0/"/>
-    <weld name="hold_deliverable_1" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="deliverable_1/"/>
     <joint name="hsrb/torso_follows_lift" class="hsrb/" solref="0.0050000000000000001 1" joint1="hsrb/torso_lift_joint" joint2="hsrb/arm_lift_joint" polycoef="0 0.5 0 0 0"/>
     <joint name="hsrb/fingers_mirror" class="hsrb/" solref="0.0050000000000000001 1" joint1="hsrb/hand_r_proximal_joint" joint2="hsrb/hand_motor_joint" polycoef="0 1 0 0 0"/>
   </equality>
@@ -308,8 +315,14 @@
     <position name="worker/hip_right" class="worker/worker" ctrlrange="-0.29999999999999999 1.8" joint="worker/hip_right"/>
     <position name="worker/knee_left" class="worker/worker" ctrlrange="-1.8 0.10000000000000001" joint="worker/knee_left"/>
     <position name="worker/knee_right" class="worker/worker" ctrlrange="-1.8 0.10000000000000001" joint="worker/knee_right"/>
-    <position name="worker/shoulder" class="worker/worker" ctrlrange="-1.5 0.59999999999999998" joint="worker/shoulder"/>
-    <position name="worker/elbow" class="worker/worker" ctrlrange="-0.29999999999999999 2" joint="worker/elbow"/>
+    <position name="worker/waist" class="worker/worker" ctrlrange="-0.20000000000000001 1.3999999999999999" joint="worker/waist" kp="20000"/>
+    <position name="worker/shoulder_in" class="worker/worker" ctrlrange="-0.5 1.2" joint="worker/shoulder_in" kp="3000"/>
+    <position name="worker/shoulder" class="worker/worker" ctrlrange="-1.5 1.2" joint="worker/shoulder" kp="3000"/>
+    <position name="worker/elbow" class="worker/worker" ctrlrange="-0.59999999999999998 2.2999999999999998" joint="worker/elbow" kp="1500"/>
+    <position name="worker/wrist" class="worker/worker" ctrlrange="-1.7 1" joint="worker/wrist" kp="300"/>
+    <position name="worker/twist" class="worker/worker" ctrlrange="-1.8999999999999999 1.8999999999999999" joint="worker/twist" kp="300"/>
+    <position name="worker/pad_a" class="worker/" ctrlrange="0 0.029999999999999999" forcerange="-15 15" joint="worker/pad_a" kp="600" dampratio="1"/>
+    <position name="worker/pad_b" class="worker/" ctrlrange="0 0.029999999999999999" forcerange="-15 15" joint="worker/pad_b" kp="600" dampratio="1"/>
   </actuator>
   <sensor>
     <force name="hsrb/wrist_ft_sensor_force" site="hsrb/wrist_ft_sensor"/>
@@ -319,6 +332,6 @@
     <jointpos name="hsrb/hand_motor_joint_pos" joint="hsrb/hand_motor_joint"/>
   </sensor>
   <keyframe>
-    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 4.2399999999999993 -0.15000000000000002 0.9700000000000002 1 0 0 0 -0.62999999999999989 0.29999999999999999 0.79000000000000004 1 0 0 0 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0"/>
+    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 0 0 0 0 0 0 4.25 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 4.1499999999999995 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0 0 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from hri_sim.cell.layout import CellLayout
+from hri_sim.cell.layout import DESK_TOP_Z, CellLayout
 from hri_sim.cell.tables import from_table
 from hri_sim.errors import ScheduleError
 
@@ -557,6 +557,9 @@ class WorkerFigure:
         self._timer = 0.0
         self._leg = 0
         self.arm = dict(ARM_OFFER)
+        self.hands: WorkerHands | None = None
+        """Her hand's tasks (`WorkerHands`), when a world is attached (episodes)."""
+        self._wants_present = True
 
     @property
     def seated(self) -> bool:
@@ -575,11 +578,18 @@ class WorkerFigure:
         work) and rests it otherwise; standing up or sitting down blends the leg poses over
         `stand_time`; on her feet her arm rests.
 
+        With `hands` attached, a task of her hand (take, offer, put down) sets every joint
+        while it runs; she then stands at her desk.
+
         Args:
             dt: Time step (s).
             robot_near: Whether she sees the robot at her workstation.
         """
         ph = self.phase
+        if self.hands is not None:
+            t = self.hands.targets(dt, ph == "seated", not self._wants_present)
+            if t is not None:
+                return t
         if ph in ("standing_up", "sitting"):
             u = 1.0 - max(0.0, self._timer) / self.stand_time if self.stand_time > 0 else 1.0
             a, b = (_SEATED_LEGS, _STANDING_LEGS) if ph == "standing_up" else (
@@ -595,12 +605,28 @@ class WorkerFigure:
         return {**legs, **self.arm}
 
     def step(self, dt: float, wants_present: bool) -> bool:
-        """Advances her by `dt`; returns whether her floor pose changed."""
+        """Advances her by `dt`; returns whether her floor pose changed.
+
+        With `hands` attached she leaves only with empty hands (her hand puts down what it
+        holds first), and while her hand works she stands a step closer to the desk.
+        """
+        self._wants_present = wants_present
         ph = self.phase
         if ph == "seated":
-            if not wants_present:
+            hands = self.hands
+            busy = hands is not None and (hands.busy or hands.world.worker_item() is not None)
+            goal = hands.frame if hands is not None and hands.busy else self.seat
+            moved = False
+            dx, dy = goal[0] - self.x, goal[1] - self.y
+            dist = math.hypot(dx, dy)
+            if dist > 1e-9:
+                move = min(dist, 0.3 * dt)  # a small step toward the desk or back
+                self.x += dx / dist * move
+                self.y += dy / dist * move
+                moved = True
+            if not wants_present and not busy and not moved:
                 self.phase, self._timer = "standing_up", self.stand_time
-            return False
+            return moved
         if ph in ("standing_up", "sitting"):
             self._timer -= dt
             if self._timer <= 1e-9:
@@ -634,3 +660,344 @@ class WorkerFigure:
             else:
                 self.phase, self._timer = "sitting", self.stand_time
         return True
+
+
+# ---- the worker's hands -------------------------------------------------------------------------
+PAD_OPEN, PAD_SHUT = 0.0, 0.03
+"""Her pad servo targets (m of travel): wide open, and closed past any item (the force cap
+pinches). Before a pinch she opens them only 7 mm wider than the item (`_aperture`), so they
+fit between items standing side by side."""
+_PAD_REACH, _PAD_HALF = 0.03, 0.003  # m: pad travel (from wide open), pad half thickness
+HAND_SPEED = 2.0
+"""Top speed (rad/s) of her fastest arm joint on a reach (all joints arrive together)."""
+STEP_IN = 0.2
+"""How far (m) she steps from her seat toward the desk to work standing at it."""
+OFFER_POINT = (-0.11, -0.15, 0.97)
+"""Where she holds completed work out for the robot: the item's centre, desk frame (m) with z
+above the floor (where her open palm used to present it)."""
+_DOWN = (0.0, 0.0, -1.0)
+_ALONG_X, _ALONG_Y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
+
+_TOP_GRIP = 0.022  # m below an item's top: her pads (4 cm tall) pinch its top edge
+_CLEAR = 0.03  # m an item she carries clears the desk top or the satchel's walls
+
+
+class WorkerHands:
+    """What her right hand does: takes deliverables out of the satchel, picks work off her
+    desk and holds it out for the robot, puts down what she holds before a break.
+
+    Pure behaviour over a world's queries (item places and poses, the robot's pose, her pads'
+    contacts, the inverse kinematics of her arm): it returns her joint servo targets each tick
+    and never moves anything itself. She acts on what she sees: the robot backed up to her desk
+    with something in its satchel (she takes it), the robot facing her desk (she offers the
+    oldest item on her desk), the robot's fingers holding what she offers (she lets go).
+
+    Args:
+        world: The World (``hri_sim.cell.world.World``).
+        emit: Event sink ``emit(kind, text, level)``.
+    """
+
+    def __init__(self, world: Any, emit: Any = None) -> None:
+        self.world = world
+        self.emit = emit or (lambda kind, text, level="info": None)
+        layout = world.layout
+        self.desk = layout.desk_xy
+        sx, sy = layout.worker_xy
+        self.frame = (sx - STEP_IN, sy)
+        self.task: str | None = None
+        self._script: Any = None
+        self._targets: dict[str, float] = {}
+        self.desk_order: list[str] = [i for i, p in world.item_places().items() if p == "desk"]
+        self.leaving = False
+        self._served = False  # she took a deliverable from the robot still at her workstation
+
+    # ---- what she sees
+
+    def _satchel_item(self) -> str | None:
+        """An item in the satchel when the robot has backed its satchel up to her desk."""
+        w = self.world
+        tray = w.satchel_position()
+        if abs(tray[0] - (self.desk[0] - 0.365)) > 0.08 or abs(tray[1] - self.desk[1]) > 0.15:
+            return None
+        if np.linalg.norm(w.robot.base_velocity()[:2]) > 0.03:
+            return None
+        inside = [i for i, p in w.item_places().items() if p == "satchel"]
+        if not inside:
+            return None
+        return max(inside, key=lambda i: float(w.item_position(i)[0] - tray[0]))  # nearest her
+
+    def _robot_near(self) -> bool:
+        x, y, _ = self.world.robot.base_pose()
+        return math.hypot(x - self.desk[0], y - self.desk[1]) < 1.4
+
+    def _robot_wants_work(self) -> bool:
+        """The robot at her workstation holding nothing, facing her desk (it comes for work)
+        or just served by her (she took a deliverable: the pickup comes next)."""
+        w = self.world
+        if not self._robot_near() or w.holding() is not None:
+            return False
+        yaw = w.robot.base_pose()[2]
+        facing = abs(math.atan2(math.sin(yaw), math.cos(yaw))) < 0.5
+        return facing or self._served
+
+    def _desk_items(self) -> list[str]:
+        places = self.world.item_places()
+        self.desk_order = [i for i in self.desk_order if places.get(i) == "desk"]
+        self.desk_order += [i for i, p in places.items()
+                            if p == "desk" and i not in self.desk_order]
+        return list(self.desk_order)
+
+    def _free_slot(self) -> np.ndarray:
+        w = self.world
+        taken = [w.item_position(i)[:2] for i in self._desk_items()]
+        for k in range(6):
+            p = w.desk_slot_position(k)
+            if all(np.linalg.norm(p[:2] - t) > 0.08 for t in taken):
+                return p
+        return w.desk_slot_position(len(taken))
+
+    @property
+    def busy(self) -> bool:
+        """Whether her hand is on a task (taking, offering, putting down)."""
+        return self._script is not None
+
+    # ---- ticking
+
+    def targets(self, dt: float, at_desk: bool, leaving: bool) -> dict[str, float] | None:
+        """Her joint targets after `dt` while a task runs, else None (her arm is free).
+
+        Args:
+            dt: Control tick (s).
+            at_desk: She is at her desk (seated phase): she may start a task.
+            leaving: She wants to go on a break: she finishes by putting down what she holds.
+        """
+        self.leaving = leaving
+        if self._script is None and at_desk:
+            held = self.world.worker_item()
+            if leaving and held is not None:
+                self._start("put_down", self._put_down(held))
+            elif not leaving and held is None:
+                item = self._satchel_item()
+                if item is not None:
+                    self._start("take", self._take(item))
+                elif self._robot_wants_work() and self._desk_items():
+                    self._start("offer", self._offer(self._desk_items()[0]))
+        if not self._robot_near():
+            self._served = False
+        if self._script is None:
+            return None
+        try:
+            self._targets = next(self._script)(dt)
+        except StopIteration:
+            if self.task == "take" and self._robot_near():
+                self._served = True
+            elif self.task == "offer":
+                self._served = False
+            self._script, self.task = None, None
+            return None
+        return dict(self._targets)
+
+    def _start(self, task: str, script: Any) -> None:
+        self.task, self._script = task, script
+        self._targets = self.world.worker_joint_positions()
+        self.emit("worker", f"her hand: {task}", "debug")
+
+    # ---- motion scripts (generators of per-tick target functions)
+
+    def _posture(self) -> dict[str, float]:
+        return dict(_STANDING_LEGS)
+
+    def _goal(self, point: np.ndarray, pinch: tuple[float, float, float],
+              seed: dict[str, float]) -> dict[str, float]:
+        q, _ = self.world.worker_arm_ik(point, _DOWN, pinch, self._posture(), seed=seed,
+                                        frame=self.frame)
+        return q
+
+    def _move(self, point: Any, pinch: tuple[float, float, float], pads: float,
+              speed: float = HAND_SPEED) -> Any:
+        """Moves her grip site along a straight line to `point` (world, m), then lets her arm
+        settle there. The line is cut into 2 cm pieces, each solved by inverse kinematics and
+        followed in joint space with her fastest joint at most at `speed`."""
+        w = self.world
+        start_p = w.worker_grip_position()
+        end_p = np.asarray(point, dtype=float)
+        pieces = max(1, math.ceil(float(np.linalg.norm(end_p - start_p)) / 0.02))
+        prev = dict(self._targets)
+        seed = {j: prev[j] for j in ARM_JOINTS if j in prev}
+        for k in range(1, pieces + 1):
+            goal = self._goal(start_p + (end_p - start_p) * (k / pieces), pinch, seed)
+            seed = goal
+            span = max(abs(goal[j] - prev.get(j, goal[j])) for j in goal)
+            steps = max(1, math.ceil(span / (speed * 0.1)))
+            for i in range(1, steps + 1):
+                u = i / steps
+                arm = {j: prev.get(j, g) + (g - prev.get(j, g)) * u for j, g in goal.items()}
+                yield lambda dt, arm=arm: {**self._posture(), **arm, "pad_a": pads,
+                                           "pad_b": pads}
+            prev = {**prev, **goal}
+        yield from self._settle(pads)
+
+    def _settle(self, pads: float, seconds: float = 1.0) -> Any:
+        """Holds the targets until her arm joints are within 0.01 rad of them (or `seconds`)."""
+        for _ in range(max(1, round(seconds / 0.1))):
+            q = self.world.worker_joint_positions()
+            if all(abs(q[j] - self._targets.get(j, q[j])) < 0.01 for j in ARM_JOINTS):
+                return
+            yield lambda dt: {**self._targets, "pad_a": pads, "pad_b": pads}
+
+    def _stand(self, seconds: float = 1.0) -> Any:
+        """Stands up to her desk (legs blended to standing over `seconds`)."""
+        start = dict(self._targets)
+        steps = max(1, round(seconds / 0.1))
+        for k in range(1, steps + 1):
+            u = k / steps
+            legs = {j: start.get(j, g) + (g - start.get(j, g)) * u
+                    for j, g in _STANDING_LEGS.items()}
+            yield lambda dt, legs=legs: {**self._targets, **legs}
+
+    def _hold(self, seconds: float, pads: float) -> Any:
+        for _ in range(max(1, round(seconds / 0.1))):
+            yield lambda dt: {**self._targets, "pad_a": pads, "pad_b": pads}
+
+    def _top(self, item: str) -> float:
+        return float(self.world.item_position(item)[2] + self.world._half_height(item))
+
+    def _pinch_axis(self, item: str) -> tuple[float, float, float]:
+        """The item's thinnest horizontal axis (world), along which she pinches it."""
+        ax = self.world.item_thin_axis(item)
+        return (float(ax[0]), float(ax[1]), 0.0)
+
+    def _aperture(self, item: str) -> float:
+        """Pad travel that leaves 7 mm between each pad and the item's thin faces."""
+        w = self.world
+        g = min(w.index.item_geoms[item])
+        half = float(min(w.model.geom_size[g][:2]))
+        return max(0.0, _PAD_REACH - (half + 0.007 + _PAD_HALF))
+
+    def _grasp(self, item: str, pinch: tuple[float, float, float], dy: float = 0.0,
+               slow: float = 0.3) -> Any:
+        """Above `item` (`dy` m along y from its middle), down to its top edge, pads closing
+        until both touch it (or 1.5 s)."""
+        w = self.world
+        p = w.item_position(item)
+        top = self._top(item)
+        ready = self._aperture(item)
+        yield from self._move((p[0], p[1] + dy, top + 0.05), pinch, ready)
+        p = w.item_position(item)
+        yield from self._move((p[0], p[1] + dy, top - _TOP_GRIP), pinch, ready, speed=slow)
+        for _ in range(15):
+            yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
+            if w.worker_holds(item):
+                break
+        yield from self._hold(0.3, PAD_SHUT)
+
+    def _lay_down(self, item: str, pinch: tuple[float, float, float]) -> Any:
+        """Carries the pinched item over a free desk slot, lowers it onto the desk, lets go."""
+        w = self.world
+        offset = w.worker_grip_position() - w.item_position(item)
+        slot = self._free_slot() + np.array([offset[0], offset[1], 0.0])
+        hang = self._top(item) - float(self.world.worker_grip_position()[2])
+        height = 2 * self.world._half_height(item)
+        carry = slot[2] + 2 * height + _CLEAR - hang  # over items standing on the desk
+        g = self.world.worker_grip_position()
+        if g[2] < carry:
+            yield from self._move((g[0], g[1], carry), pinch, PAD_SHUT, speed=0.8)
+        yield from self._move((slot[0], slot[1], carry), pinch, PAD_SHUT)
+        yield from self._move((slot[0], slot[1], slot[2] + height - hang + 0.004), pinch,
+                              PAD_SHUT, speed=0.4)
+        yield from self._hold(0.3, PAD_SHUT)
+        yield from self._hold(0.5, PAD_OPEN)
+        g = self.world.worker_grip_position()
+        yield from self._move((g[0], g[1], g[2] + 0.1), pinch, PAD_OPEN)
+        if self.world.item_place(item) == "desk" and item not in self.desk_order:
+            self.desk_order.append(item)
+
+    def _rest(self) -> Any:
+        """Back to her resting arm, seated (the figure's own arm targets take over): first up,
+        clear of whatever stands on her desk, then in."""
+        g = self.world.worker_grip_position()
+        clear = DESK_TOP_Z + 0.3
+        if g[2] < clear:
+            yield from self._move((g[0], g[1], clear), _ALONG_X, PAD_OPEN)
+        start = dict(self._targets)
+        goal = {**_SEATED_LEGS, "waist": 0.0, "shoulder_in": 0.0, **ARM_REST, "wrist": 0.0,
+                "twist": 0.0}
+        span = max(abs(goal[k] - start.get(k, goal[k])) for k in goal if k in ARM_JOINTS)
+        steps = max(10, math.ceil(span / (HAND_SPEED * 0.1)))
+        for k in range(1, steps + 1):
+            u = k / steps
+            t = {j: start.get(j, g) + (g - start.get(j, g)) * u for j, g in goal.items()}
+            yield lambda dt, t=t: {**t, "pad_a": PAD_OPEN, "pad_b": PAD_OPEN}
+
+    def _take(self, item: str) -> Any:
+        """Takes `item` out of the satchel and lays it on her desk.
+
+        Her hand goes over the desk's front edge, down in front of it (below the robot's head,
+        which overhangs the satchel), and pinches the item's top edge 5 cm to her side of its
+        middle (her forearm stays clear of the robot's head); lifted clear of the satchel's
+        walls and the desk, it is laid on a free slot of her desk.
+        """
+        w = self.world
+        pinch = self._pinch_axis(item)
+        p = w.item_position(item)
+        y = float(p[1]) - 0.05
+        edge = self.desk[0] - 0.3
+        yield from self._stand()
+        yield from self._move((edge + 0.05, y, 1.0), pinch, PAD_OPEN)
+        yield from self._move((edge - 0.02, y, 0.98), pinch, self._aperture(item))
+        yield from self._move((edge - 0.02, y, 0.55), pinch, self._aperture(item), speed=0.8)
+        yield from self._grasp(item, pinch, dy=-0.05)
+        if not w.worker_holds(item):
+            self.emit("worker", f"she missed {item} in the satchel", "warn")
+            yield from self._hold(0.3, PAD_OPEN)
+            g = w.worker_grip_position()
+            yield from self._move((g[0], g[1], 0.62), pinch, PAD_OPEN)
+        else:
+            yield from self._lay_down(item, pinch)
+            if (not self.leaving and self._robot_near() and w.holding() is None
+                    and self._desk_items()):
+                # the robot will ask for completed work next: she holds it out right away
+                self.task = "offer"
+                yield from self._offer(self._desk_items()[0], stand=False)
+                return
+        yield from self._rest()
+
+    def _offer(self, item: str, stand: bool = True) -> Any:
+        """Picks `item` off her desk and holds it out until the robot's fingers hold it."""
+        w = self.world
+        pinch = self._pinch_axis(item)
+        if stand:
+            yield from self._stand()
+        yield from self._grasp(item, pinch, slow=0.6)
+        if not w.worker_holds(item):
+            yield from self._rest()
+            return
+        ox, oy, oz = OFFER_POINT
+        hang = self._top(item) - float(w.worker_grip_position()[2])
+        top = oz + w._half_height(item)
+        g = w.worker_grip_position()
+        yield from self._move((g[0], g[1], top - hang + 0.08), pinch, PAD_SHUT, speed=0.8)
+        yield from self._move((self.desk[0] + ox, self.desk[1] + oy, top - hang), _ALONG_Y,
+                              PAD_SHUT)
+        away = 0.0
+        while not w.gripper_holds(item):
+            away = 0.0 if self._robot_near() else away + 0.1
+            if self.leaving or away > 5.0 or w.worker_item() != item:
+                if w.worker_item() == item:
+                    yield from self._lay_down(item, _ALONG_Y)
+                yield from self._rest()
+                return
+            yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
+        self.emit("worker", f"she lets go of {item}: the robot holds it", "info")
+        yield from self._hold(0.6, PAD_OPEN)
+        g = w.worker_grip_position()
+        yield from self._move((g[0] + 0.05, g[1], g[2] + 0.1), _ALONG_Y, PAD_OPEN)
+        yield from self._rest()
+
+    def _put_down(self, item: str) -> Any:
+        """Before a break: lays what she holds on her desk."""
+        yield from self._lay_down(item, self._pinch_axis(item))
+        yield from self._rest()
+
+
+ARM_JOINTS = ("waist", "shoulder_in", "shoulder", "elbow", "wrist", "twist")

@@ -2,12 +2,14 @@
 
 `ItemsMixin` is part of `hri_sim.cell.world.World` (it uses the world's model, data, index,
 robot and layout). The robot's gripper holds an item by contact and friction only; the
-satchel by contact; the worker by her ``hold_<item>`` weld until her articulated hand replaces
-it (issue 13). Every item pose write after reset is counted (`teleports`).
+satchel by contact; the worker between the two finger pads of her right hand (contact and
+friction, `World.worker_holds`). No weld holds any item. Every item pose write after reset is
+counted (`teleports`).
 """
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import mujoco
@@ -24,6 +26,11 @@ if TYPE_CHECKING:  # pragma: no cover
 GRASP_RADIUS = 0.06
 """An item held by the fingers has its centre within this distance (m) of the grasp site."""
 _TRAY_SLOT_DX = 0.04  # m between deliverables standing side by side in the satchel
+DESK_SLOTS = ((-0.1, -0.35), (-0.2, -0.35), (-0.1, 0.03), (-0.2, 0.03), (0.0, -0.25),
+              (0.0, 0.03))
+"""Where the worker stands items on her desk (m, desk frame: +x toward her, y along the desk):
+within her standing reach, either side of the line along which the robot reaches for the work
+she holds out."""
 
 
 class ItemsMixin:
@@ -43,6 +50,7 @@ class ItemsMixin:
 
     time: Any
     worker_hand_position: Any
+    worker_holds: Any
 
     # ---- grasping (by contact and friction: no weld on the robot's side) ---------------------
     def _finger_touches(self) -> dict[str, set[str]]:
@@ -105,17 +113,11 @@ class ItemsMixin:
         fingers touch the item between them. When they do, whoever held it before lets go (the
         satchel's or the worker's hold is released: she feels the pull), and the item is
         carried by friction alone; it can slip. Returns False when the hand holds another item
-        or the fingers do not hold this one.
+        or the fingers do not hold this one. Whoever held it before (the worker's pads) lets
+        go on her own when she feels it held (`World.gripper_holds`).
         """
         self._item_geoms(item)
-        held = self.holding()
-        if held is not None and held != item:
-            return False
-        if held != item:
-            return False
-        for k in _WELD_KINDS:
-            self.data.eq_active[self.index.weld[(k, item)]] = 0
-        return True
+        return self.holding() == item
 
     def release(self) -> str | None:
         """Opens the gripper; returns the name of the item it held (or None).
@@ -126,32 +128,6 @@ class ItemsMixin:
         self.robot.set_gripper(robot_mod.GRIPPER_OPEN)
         self._held = None
         return name
-
-    def hand_over_to_worker(self, item: str) -> None:
-        """The worker takes `item` from wherever it is (weld ``hold_<item>`` at its pose)."""
-        self._weld(item, "hold", self._worker_hand_body)
-
-    def _weld(self, item: str, kind: str, body1: int) -> None:
-        """Activates weld `kind` for `item` at the current relative pose; drops its others."""
-        m, d = self.model, self.data
-        mujoco.mj_kinematics(m, d)
-        for k in _WELD_KINDS:
-            d.eq_active[self.index.weld[(k, item)]] = 0
-        eq = self.index.weld[(kind, item)]
-        b2 = self.index.item_body[item]
-        p1, q1 = d.xpos[body1], d.xquat[body1]
-        p2, q2 = d.xpos[b2], d.xquat[b2]
-        q1_inv = np.zeros(4)
-        mujoco.mju_negQuat(q1_inv, q1)
-        rel_pos = np.zeros(3)
-        mujoco.mju_rotVecQuat(rel_pos, p2 - p1, q1_inv)
-        rel_quat = np.zeros(4)
-        mujoco.mju_mulQuat(rel_quat, q1_inv, q2)
-        m.eq_data[eq, 0:3] = 0.0  # anchor at body2's origin
-        m.eq_data[eq, 3:6] = rel_pos
-        m.eq_data[eq, 6:10] = rel_quat
-        m.eq_data[eq, 10] = 1.0  # torquescale
-        d.eq_active[eq] = 1
 
     # ---- items --------------------------------------------------------------------------------
     def _item_geoms(self, item: str) -> frozenset[int]:
@@ -172,7 +148,7 @@ class ItemsMixin:
         return self.data.qpos[adr:adr + 3].copy()
 
     def item_welds(self, name: str) -> tuple[str, ...]:
-        """Returns which welds hold `name`: ("hold",) while the worker holds it, else ()."""
+        """Returns which welds hold `name`: always () (no item is welded; kept for callers)."""
         return tuple(k for k in _WELD_KINDS if self.data.eq_active[self.index.weld[(k, name)]])
 
     def set_item_pose(self, name: str, pos: np.ndarray | tuple[float, float, float],
@@ -219,23 +195,59 @@ class ItemsMixin:
         mujoco.mju_mat2Quat(quat, self.data.site_xmat[site])
         self.set_item_pose(name, pos, quat)
 
-    def place_item_in_worker_hand(self, name: str) -> None:
-        """Puts an item on the worker's open right palm, held there (weld ``hold_<item>``)."""
-        pos = self.worker_hand_position() + np.array([0.0, 0.0, self._half_height(name)])
-        self.set_item_pose(name, pos)
-        self.hand_over_to_worker(name)
-
     def place_item_on_counter(self, name: str, slot: int = 0) -> None:
         """Stands an item on the inventory counter (teleport; slots step along the counter)."""
         base = self.data.site_xpos[self.index.counter_site]
         pos = (base[0], base[1] + 0.3 - 0.15 * slot, COUNTER_TOP_Z + self._half_height(name))
         self.set_item_pose(name, pos)
 
+    def item_thin_axis(self, name: str) -> np.ndarray:
+        """The world direction (unit, horizontal) of the item's thinnest horizontal side."""
+        mujoco.mj_kinematics(self.model, self.data)
+        g = min(self._item_geoms(name))
+        rot = self.data.geom_xmat[g].reshape(3, 3)
+        size = self.model.geom_size[g]
+        horiz = [k for k in range(3) if abs(rot[2, k]) < 0.7]
+        k = min(horiz, key=lambda k: size[k]) if horiz else 0
+        ax = rot[:, k].copy()
+        ax[2] = 0.0
+        n = float(np.linalg.norm(ax))
+        return ax / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+
+    def item_speed(self, name: str) -> float:
+        """The item's linear speed (m/s)."""
+        v = self.index.item_dof[name]
+        return float(np.linalg.norm(self.data.qvel[v:v + 3]))
+
+    def worker_offer_position(self) -> np.ndarray:
+        """Where the worker holds completed work out for the robot (the item's centre, m)."""
+        from hri_sim.cell.humans import OFFER_POINT
+
+        x, y = self.layout.desk_xy
+        return np.array([x + OFFER_POINT[0], y + OFFER_POINT[1], OFFER_POINT[2]])
+
+    def satchel_position(self) -> np.ndarray:
+        """The world position (m) of the robot's satchel (its tray body)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data.xpos[self.robot.index.tray_body].copy()
+
+    def desk_slot_position(self, slot: int) -> np.ndarray:
+        """The point (m) on the desk top of the worker's slot `slot` (`DESK_SLOTS`)."""
+        dx, dy = DESK_SLOTS[slot % len(DESK_SLOTS)]
+        x, y = self.layout.desk_xy
+        return np.array([x + dx, y + dy, DESK_TOP_Z])
+
     def place_item_on_desk(self, name: str, slot: int = 0) -> None:
-        """Lays an item on the desk's in-box (teleport; slots step along the desk)."""
-        base = self.data.site_xpos[self.index.desk_site]
-        pos = (base[0], base[1] - 0.15 * slot, DESK_TOP_Z + self._half_height(name))
-        self.set_item_pose(name, pos)
+        """Stands an item upright in the worker's desk slot `slot` (a teleport: set-up only),
+        its thin side facing her (as she lays items down)."""
+        pos = self.desk_slot_position(slot) + np.array([0.0, 0.0, self._half_height(name)])
+        self.set_item_pose(name, pos, self._thin_along_x(name))
+
+    def _thin_along_x(self, name: str) -> tuple[float, ...]:
+        """An upright orientation with the item's thinnest horizontal side along world x."""
+        g = min(self._item_geoms(name))
+        sx, sy = self.model.geom_size[g][:2]
+        return (1.0, 0.0, 0.0, 0.0) if sx <= sy else (math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))
 
     def item_on_counter(self, name: str) -> bool:
         """Returns True when `name` rests on the counter top and no weld holds it.
@@ -267,7 +279,7 @@ class ItemsMixin:
         ``counter``, ``desk``, ``floor`` or ``elsewhere``."""
         if self.holding() == name:
             return "gripper"
-        if "hold" in self.item_welds(name):
+        if self.worker_holds(name):
             return "worker_hand"
         if self.in_satchel(name):
             return "satchel"

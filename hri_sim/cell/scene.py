@@ -18,8 +18,9 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["CELL_ASSETS", "WELD_KINDS", "CellIndex", "build_cell"]
 
 CELL_ASSETS = robot_mod.ASSETS / "cell"
-WELD_KINDS = ("hold",)
-"""The only welds: the worker's hold on an item (her side); the robot carries by contact."""
+WELD_KINDS: tuple[str, ...] = ()
+"""Welds on items: none. The robot carries by contact (gripper friction, satchel walls) and
+the worker pinches items between her finger pads (contact and friction)."""
 
 
 def _load_part(file: str, name: str) -> mjcf.RootElement:
@@ -36,8 +37,8 @@ def build_cell(layout: CellLayout) -> mjcf.RootElement:
     Every part is attached with its own namespace (``hsrb/``, ``counter/``, ``person_1/``, ...);
     people and the worker hang from mocap frames, items from free-joint frames. The robot
     carries items by contact only: in its gripper by friction, in its satchel (a walled tray)
-    standing on the tray floor. One inactive weld per item, ``hold_<item>`` to the worker, is
-    the worker's hold until her articulated hand replaces it (issue 13).
+    standing on the tray floor; the worker between the two finger pads of her right hand. No
+    weld holds any item.
     """
     root = _load_part("arena.xml", "hri_cell")
     root.option.timestep = 0.002
@@ -70,7 +71,6 @@ def build_cell(layout: CellLayout) -> mjcf.RootElement:
     worker_part = _load_part("worker.xml", layout.worker)
     worker = root.attach(worker_part)
     worker.mocap = "true"
-    worker_hand = worker_part.find("body", "hand") or worker  # she holds items in her hand
     worker.pos = [*layout.worker_xy, 0.0]
 
     items = [(n, "work_item.xml") for n in layout.work_items]
@@ -79,12 +79,6 @@ def build_cell(layout: CellLayout) -> mjcf.RootElement:
         frame = root.attach(_load_part(file, name))
         frame.add("freejoint", name="free")
         frame.pos = [0.0, 3.0 + 0.3 * k, 0.1]
-        root.equality.add("weld", name=f"hold_{name}", body1=worker_hand, body2=frame,
-                          active="false", solref="0.004 1")
-        # Items in the worker's hand are held by her weld alone: no contacts with her.
-        root.contact.add("exclude", body1=worker, body2=frame)
-        if worker_hand is not worker:
-            root.contact.add("exclude", body1=worker_hand, body2=frame)
     return root
 
 
@@ -99,8 +93,10 @@ class CellIndex:
         item_qpos: {item name: qpos address of its free joint (7 values)}.
         item_dof: {item name: dof address (6 values)}.
         item_geoms: {item name: geom ids}.
-        weld: {("hold", item): equality id}: the worker's hold on an item.
+        weld: {(kind, item): equality id} for `WELD_KINDS` (empty: no item is welded).
         worker_hand_site: Site id of the worker's right palm.
+        worker_grip_site: Site id between her finger pads (where she pinches an item).
+        worker_pads: Geom ids of her two finger pads (``pad_a``, ``pad_b``).
         counter_site: Site id on the counter top where completed work goes.
         desk_site: Site id on the desk top (the in-box for deliverables).
         counter_geoms: Geom ids of the counter.
@@ -117,6 +113,8 @@ class CellIndex:
     item_geoms: dict[str, frozenset[int]]
     weld: dict[tuple[str, str], int]
     worker_hand_site: int
+    worker_grip_site: int
+    worker_pads: tuple[int, int]
     counter_site: int
     desk_site: int
     counter_geoms: frozenset[int]
@@ -150,6 +148,9 @@ class CellIndex:
             item_geoms={i: geoms_of[b] for i, b in item_body.items()},
             weld=weld,
             worker_hand_site=robot_mod._id(model, "site", f"{layout.worker}/hand_site"),
+            worker_grip_site=robot_mod._id(model, "site", f"{layout.worker}/grip_site"),
+            worker_pads=(robot_mod._id(model, "geom", f"{layout.worker}/pad_a"),
+                         robot_mod._id(model, "geom", f"{layout.worker}/pad_b")),
             counter_site=robot_mod._id(model, "site", "counter/drop_site"),
             desk_site=robot_mod._id(model, "site", "desk/inbox_site"),
             counter_geoms=counter,

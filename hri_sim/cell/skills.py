@@ -8,10 +8,10 @@ from the worker's hand with a friction grasp (the fingers close on it at 1 N m; 
 when they hold it), carried, lowered onto the counter until the wrist force/torque sensor
 shows contact, and released there (it then rests on the counter by contact). The deliverables
 stand in the satchel on the rear of the base, out of the arm's reach, so at the desk the robot
-turns its back to her and she takes one (her side: the world's ``hold`` weld for now, issue 13)
-and lays it in her in-box. Two kinds of off-stage bookkeeping remain teleports, and the world
-counts them (``teleports`` in the summary): the Inventory restocks the satchel after each
-drop-off, and completed work appears in the worker's hand when the robot comes for it.
+turns its back to her and she takes one with her own hand (her pads pinch it by friction) and
+lays it on her desk; when the robot comes for work she holds the oldest item on her desk out
+(`hri_sim.cell.humans.WorkerHands`). The Inventory's restock of the satchel is the one
+remaining off-stage bookkeeping (a teleport the world counts: ``teleports`` in the summary).
 """
 
 from __future__ import annotations
@@ -118,6 +118,47 @@ class _GraspLazy:
         return self._inner.tick(dt)
 
 
+@dataclass
+class _WaitFor:
+    """Holds the base still until `cond()` (then succeeds) or `timeout` s of waiting."""
+
+    name: str
+    world: Any
+    cond: Callable[[], bool]
+    timeout: float
+    _elapsed: float = 0.0
+
+    def tick(self, dt: float) -> Status:
+        """Checks the condition; counts the wait."""
+        self.world.robot.set_base_velocity(0.0, 0.0, 0.0)
+        if self.cond():
+            return SUCCEEDED
+        self._elapsed += dt
+        return SUCCEEDED if self._elapsed + 1e-9 >= self.timeout else RUNNING
+
+
+@dataclass
+class _Unless:
+    """Runs `steps` in sequence unless `skip()` is true when it starts."""
+
+    skip: Callable[[], bool]
+    steps: list[Any]
+    name: str = "unless"
+    _go: bool | None = None
+
+    def tick(self, dt: float) -> Status:
+        """Decides once, then ticks the steps."""
+        if self._go is None:
+            self._go = not self.skip()
+        if not self._go:
+            return SUCCEEDED
+        while self.steps:
+            if self.steps[0].tick(dt) != SUCCEEDED:
+                return RUNNING
+            self.steps.pop(0)
+        return SUCCEEDED
+
+
 def _no_laser() -> np.ndarray:
     """No obstacle check (backing up to the desk, where only the desk is ahead)."""
     return np.zeros((0, 2))
@@ -143,6 +184,10 @@ behind the base centre) then stops 1.5 cm short of the desk's edge (the satchel 
 contact: bumping the desk would shake deliverables out)."""
 REACH_LIFT = 0.45
 """arm_lift (m) at which the arm swings out toward the worker: the hand passes above the desk."""
+HANDOVER_WAIT = 25.0
+"""Longest wait (s) at the desk with the satchel presented for the worker to take an item."""
+OFFER_WAIT = 15.0
+"""Longest wait (s), arm out, for the worker to hold completed work out."""
 COUNTER_ROOM = 0.35
 """Distance (m) the base backs away from station 0 before the arm swings out over the counter."""
 COUNTER_LIFT = 0.55
@@ -289,50 +334,58 @@ class Skills:
         ])
 
     def _worker_item(self) -> str | None:
-        for name in self.work_items:
-            if "hold" in self.world.item_welds(name):
+        """The item the worker pinches between her pads (found by place, not by name)."""
+        for name, place in self.world.item_places().items():
+            if place == "worker_hand":
                 return name
         return None
 
-    def _ensure_worker_has_work(self) -> None:
-        """Bookkeeping (off-stage work): completed work appears in the worker's hand."""
-        if self._worker_item() is not None:
-            return
-        held = self.world.holding()
-        for name in self.work_items:
-            if name != held:
-                self.world.place_item_in_worker_hand(name)
-                self.emit("worker", f"completed work {name} ready in her hand", "debug")
-                return
+    def _offered(self) -> str | None:
+        """The item she holds out: in her hand, still, at her hand-over point."""
+        name = self._worker_item()
+        if name is None:
+            return None
+        w = self.world
+        near = np.linalg.norm(w.item_position(name) - w.worker_offer_position()) < 0.06
+        return name if near and w.item_speed(name) < 0.03 else None
 
     def take_work(self) -> Skill:
-        """Take the completed work from the worker's hand: reach, grasp (weld), retract.
+        """Take the completed work from the worker's hand: reach, wait for her to hold it out,
+        grasp by friction (she lets go when the fingers hold it), retract.
 
-        The item is looked up when the reach starts and followed while reaching, so a break in
-        between (she puts her work down and picks it up again) does not leave a stale target.
+        She picks the oldest item on her desk and holds it out when she sees the robot facing
+        her desk; the item is chosen when she holds it out and followed while reaching, so a
+        break in between (she puts it down) does not leave a stale target. Without an offer
+        within `OFFER_WAIT` the skill gives up (no pickup) and retracts: the robot is free.
         """
         world = self.world
-        if world.holding() in self.work_items:
+        if world.holding() is not None:
             return Seq("take_work", [])
         chosen: list[str] = []
 
-        def choose() -> None:
-            self._ensure_worker_has_work()
-            chosen[:] = [self._worker_item() or self.work_items[0]]
+        def offered() -> bool:
+            item = self._offered()
+            if item is not None:
+                chosen[:] = [item]
+            return item is not None
 
         def at(offset: tuple[float, float, float]) -> Callable[[], np.ndarray]:
-            return lambda: np.asarray(world.item_position(chosen[0])) + np.asarray(offset)
+            def target() -> np.ndarray:
+                if not chosen:  # nothing offered: stay where the hand is
+                    return np.asarray(world.robot.hand_position())
+                return np.asarray(world.item_position(chosen[0])) + np.asarray(offset)
+            return target
 
         def picked() -> None:
-            if world.holding() == chosen[0]:
+            if chosen and world.holding() == chosen[0]:
                 self.counts["pickups"] += 1
                 self.emit("pickup", f"took {chosen[0]} from the worker", "info")
             else:
-                self.emit("pickup", f"could not grasp {chosen[0]}", "error")
+                what = chosen[0] if chosen else "nothing (she held out no work)"
+                self.emit("pickup", f"could not grasp {what}", "error")
 
         xn, yn = self._station(self.n)
         return Seq("take_work", [
-            Call("choose_item", choose),
             # Make room (turning to the desk on the way) before the arm swings out: from the
             # station a horizontal arm would end beyond her hand; from here it ends short of
             # the desk's edge whatever its height on the way up.
@@ -342,9 +395,12 @@ class Skills:
             Call("open", lambda: world.robot.set_gripper(1.0)),
             ArmTo("raised", world, {**STOW, "arm_lift_joint": REACH_LIFT}),
             ArmTo("reach_out", world, {**REACH, "arm_lift_joint": REACH_LIFT}),
-            ServoHand("pre_grasp", world, at((-0.12, 0.0, 0.0)), FACE_DESK_YAW, tol=0.02),
-            ServoHand("to_item", world, at((0.0, 0.0, 0.0)), FACE_DESK_YAW, tol=0.012),
-            _GraspLazy("grasp", world, chosen),
+            _WaitFor("worker_offers", world, offered, OFFER_WAIT),
+            _Unless(lambda: not chosen, [
+                ServoHand("pre_grasp", world, at((-0.12, 0.0, 0.0)), FACE_DESK_YAW, tol=0.02),
+                ServoHand("to_item", world, at((0.0, 0.0, 0.0)), FACE_DESK_YAW, tol=0.012),
+                _GraspLazy("grasp", world, chosen),
+            ]),
             Call("picked", picked),
             ServoHand("retract", world, _fixed(world.robot.hand_position, (-0.25, 0.0, 0.03)),
                       FACE_DESK_YAW, tol=0.03, timeout=4.0),
@@ -357,26 +413,41 @@ class Skills:
         return None
 
     def hand_over(self) -> Skill:
-        """Hand over a deliverable: present the satchel at the desk; she takes one to her in-box.
+        """Hand over a deliverable: present the satchel at the desk; she takes one out.
 
         The satchel is on the rear of the base, so the robot turns its back to the desk and
-        backs up to it; the worker takes the deliverable (the world's ``hold`` weld) and lays
-        it in her in-box.
+        backs up to it; the worker reaches into it, pinches an item, lifts it out and lays it
+        on her desk. The delivery (`on_deliver`) happens when an item that was in the satchel
+        has left it and is in her hand or on her desk; if that does not happen within
+        `HANDOVER_WAIT` (she is away, she missed) no delivery is reported and the robot goes.
         """
         world = self.world
         n = self.n
         xn, yn = self._station(n)
+        before: list[str] = []
 
-        def take() -> None:
-            item = self._tray_item()
-            if item is None:
+        def note() -> None:
+            before[:] = [i for i, p in world.item_places().items() if p == "satchel"]
+            if not before:
                 self.emit("delivery", "no deliverable in the satchel", "error")
+
+        def out() -> list[str]:  # left the satchel (lifted above its walls) into her hand/desk
+            return [i for i in before if not world.in_satchel(i)
+                    and world.item_place(i) in ("worker_hand", "desk")]
+
+        def taken() -> bool:
+            return bool(out())
+
+        def done() -> None:
+            gone = out()
+            if not gone:
+                if before:
+                    self.emit("delivery", "the worker did not take a deliverable from the "
+                              "satchel", "warn")
                 return
-            world.hand_over_to_worker(item)
-            world.place_item_on_desk(item, slot=0)
             self.on_deliver()
             self.counts["deliveries"] += 1
-            self.emit("delivery", f"{item} handed over to the worker", "info")
+            self.emit("delivery", f"{gone[0]} handed over to the worker", "info")
 
         return Seq("hand_over", [
             ArmTo("stow", world, dict(STOW)),
@@ -384,8 +455,10 @@ class Skills:
             # the satchel's rear wall stops 1.5 cm short of the desk's edge
             DriveTo("present_satchel", world, (xn + SATCHEL_REACH, yn), FACE_COUNTER_YAW,
                     _no_laser),
-            Pause("worker_takes", world, 1.0),
-            Call("take", take),
+            Call("note", note),
+            _WaitFor("worker_takes", world, lambda: not before or taken(), HANDOVER_WAIT),
+            Call("take", done),
+            Pause("clear", world, 1.0),  # her hand lifts the item clear of the walls
             DriveTo("back_to_station", world, (xn, yn), FACE_COUNTER_YAW, _no_laser),
             Turn("face_corridor", world, READY_YAW),
         ])

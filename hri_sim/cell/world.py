@@ -10,7 +10,7 @@ from __future__ import annotations
 import ctypes.util
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 # Headless by default: EGL renders offscreen on CPU (Mesa) without a display, when libEGL is
@@ -38,9 +38,18 @@ from hri_sim.cell.layout import CellLayout  # noqa: E402
 from hri_sim.cell.scene import CELL_ASSETS, CellIndex, build_cell  # noqa: E402, F401
 
 WORKER_SEATED = {"rise": 0.0, "hip_left": math.pi / 2, "hip_right": math.pi / 2,
-                 "knee_left": -math.pi / 2, "knee_right": -math.pi / 2, "shoulder": 0.0,
-                 "elbow": 0.0}
-"""The worker's joint targets seated at her desk, arm held out at the hand-over point."""
+                 "knee_left": -math.pi / 2, "knee_right": -math.pi / 2, "waist": 0.0,
+                 "shoulder_in": 0.0, "shoulder": 0.0, "elbow": 0.0, "wrist": 0.0, "twist": 0.0,
+                 "pad_a": 0.0, "pad_b": 0.0}
+"""The worker's joint targets seated at her desk, arm held out at the hand-over point, pads
+open."""
+WORKER_ARM = ("waist", "shoulder_in", "shoulder", "elbow", "wrist", "twist")
+"""The worker's joints that place her hand (solved by `World.worker_arm_ik`)."""
+PAD_CLOSED = 0.03
+"""Pad servo target (m of travel) when pinching: past any item, so the force cap decides."""
+WORKER_GRIP_RADIUS = 0.06
+"""An item pinched by her pads has its nearest point within this distance (m) of her grip
+site (the point between the pads)."""
 PARK_Z = -20.0
 """Height (m) at which absent people are parked: out of every ray's and camera's reach."""
 COMMAND_PERIOD = 0.1
@@ -104,6 +113,16 @@ class World(ItemsMixin):
         self._worker_hand_body = int(hand) if hand >= 0 else self.index.person_body[
             self.layout.worker]
         self._human_geoms = np.array([n.startswith(humans) for n in names])
+        wp = f"{self.layout.worker}/"
+        self._worker_qpos = {j: int(self.model.jnt_qposadr[robot_mod._id(self.model, "joint",
+                                                                          wp + j)])
+                             for j in (*WORKER_SEATED, "pad_a", "pad_b")}
+        self._worker_dof = [int(self.model.jnt_dofadr[robot_mod._id(self.model, "joint", wp + j)])
+                            for j in WORKER_ARM]
+        self._worker_range = np.array([self.model.jnt_range[robot_mod._id(
+            self.model, "joint", wp + j)] for j in WORKER_ARM])
+        self._pad_of = {self.index.worker_pads[0]: "a", self.index.worker_pads[1]: "b"}
+        self._ik_data = mujoco.MjData(self.model)
         self.reset()
         self._add_home_key()
 
@@ -112,8 +131,9 @@ class World(ItemsMixin):
         """Resets to the start of an episode.
 
         The robot is in its home pose at station 0 facing the workstation (+x); people wait
-        off the corridor; the worker sits at the desk holding the first work item; further
-        work items lie on the counter; the deliverables are in the robot's tray.
+        off the corridor; the worker sits at the desk, her hands empty; the work items lie on
+        her desk (`desk_slot_position`: work she has to offer when the robot first comes for
+        it); the deliverables are in the robot's tray.
         """
         m, d = self.model, self.data
         self._resetting = True
@@ -133,10 +153,8 @@ class World(ItemsMixin):
         self.set_person_present(self.layout.worker, True)
         self.set_worker_joint_targets(WORKER_SEATED)
         mujoco.mj_forward(m, d)
-        first, *rest = self.layout.work_items
-        self.place_item_in_worker_hand(first)
-        for k, name in enumerate(rest):
-            self.place_item_on_counter(name, slot=k)
+        for k, name in enumerate(self.layout.work_items):
+            self.place_item_on_desk(name, slot=k)
         for name in self.layout.deliverables:
             self.place_item_in_tray(name)
         mujoco.mj_forward(m, d)
@@ -217,13 +235,10 @@ class World(ItemsMixin):
     def set_person_present(self, name: str, present: bool) -> None:
         """Shows a person at their last pose, or parks them out of sight (absent).
 
-        When the worker leaves, any item she holds is put down on the desk first.
+        Only for tests and tools (episodes walk people away instead): nothing is moved for
+        them, so an item the worker pinches goes with her hand (put it down first).
         """
         mid = self._mocap(name)
-        if name == self.layout.worker and not present:
-            held = [i for i in self.index.item_body if "hold" in self.item_welds(i)]
-            for k, item in enumerate(held):
-                self.place_item_on_desk(item, slot=k + 1)
         self._present[name] = bool(present)
         x, y, _ = self._person_pose.get(name, (0.0, 0.0, 0.0))
         self.data.mocap_pos[mid] = (x, y, 0.0) if present else (x, y, PARK_Z)
@@ -239,7 +254,8 @@ class World(ItemsMixin):
 
     # ---- worker (people) ------------------------------------------------------------------------
     def set_worker_joint_targets(self, targets: Mapping[str, float]) -> None:
-        """Sets the worker's own joint servos (``rise``, ``hip_left``, ..., ``elbow``; rad, m)."""
+        """Sets the worker's own joint servos (``rise``, ``hip_left``, ..., ``elbow``, ``wrist``,
+        ``twist``, ``pad_a``, ``pad_b``; rad, m)."""
         prefix = f"{self.layout.worker}/"
         for joint, value in targets.items():
             a = self._actuator.get(prefix + joint)
@@ -270,6 +286,103 @@ class World(ItemsMixin):
         """Returns the world position (m) of the worker's open right palm."""
         mujoco.mj_kinematics(self.model, self.data)
         return self.data.site_xpos[self.index.worker_hand_site].copy()
+
+    def worker_grip_position(self) -> np.ndarray:
+        """Returns the world position (m) of the point between her finger pads."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data.site_xpos[self.index.worker_grip_site].copy()
+
+    def worker_joint_positions(self) -> dict[str, float]:
+        """Her joint angles now (rad; m for ``rise`` and the pads)."""
+        return {j: float(self.data.qpos[a]) for j, a in self._worker_qpos.items()}
+
+    def _pad_touches(self) -> dict[str, set[str]]:
+        """{item: her pads ("a", "b") touching it} now, by contact."""
+        d = self.data
+        pads, item_of = self._pad_of, self._geom_item
+        out: dict[str, set[str]] = {}
+        for c in range(d.ncon):
+            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
+            if g1 in pads and g2 in item_of:
+                out.setdefault(item_of[g2], set()).add(pads[g1])
+            elif g2 in pads and g1 in item_of:
+                out.setdefault(item_of[g1], set()).add(pads[g2])
+        return out
+
+    def worker_pads_touch(self, item: str | None = None) -> bool:
+        """Whether one of her pads touches `item` (any item when None)."""
+        touches = self._pad_touches()
+        return bool(touches) if item is None else item in touches
+
+    def worker_holds(self, item: str) -> bool:
+        """Whether she pinches `item`: both pads touch it, near her grip site (no weld)."""
+        self._item_geoms(item)
+        if {"a", "b"} - self._pad_touches().get(item, set()):
+            return False
+        d = np.linalg.norm(self.item_position(item) - self.worker_grip_position())
+        return bool(d <= WORKER_GRIP_RADIUS + self._half_height(item))
+
+    def worker_item(self) -> str | None:
+        """The item she pinches between her pads, or None."""
+        for item in self._pad_touches():
+            if self.worker_holds(item):
+                return item
+        return None
+
+    def worker_arm_ik(self, target: np.ndarray | Sequence[float], point: Sequence[float],
+                      pinch: Sequence[float], posture: Mapping[str, float],
+                      seed: Mapping[str, float] | None = None,
+                      frame: Sequence[float] | None = None) -> tuple[dict[str, float], float]:
+        """Her arm's joint angles that put her grip site at `target` (m, world).
+
+        Solved on a scratch copy of the state (nothing in the simulation moves): damped least
+        squares on the Jacobian of her grip site over `WORKER_ARM`, inside the joint ranges,
+        with the hand pointing along `point` (unit, world; the pads beyond her fingertips) and
+        the pads closing along `pinch` (either sense). Her legs and rise are `posture`, her
+        floor frame `frame` (x, y; default: where she stands now), `seed` the first guess.
+
+        Returns:
+            (joint angles of `WORKER_ARM`, remaining position error in m).
+        """
+        m, d = self.model, self._ik_data
+        d.qpos[:] = self.data.qpos
+        d.mocap_pos[:] = self.data.mocap_pos
+        d.mocap_quat[:] = self.data.mocap_quat
+        x, y, _ = self._person_pose.get(self.layout.worker, (*self.layout.worker_xy, 0.0))
+        if frame is not None:
+            x, y = float(frame[0]), float(frame[1])
+        d.mocap_pos[self._mocap(self.layout.worker)] = (x, y, 0.0)
+        arm_seed = {j: v for j, v in (seed or {}).items() if j in WORKER_ARM}
+        for j, v in {**posture, **arm_seed}.items():
+            if j in self._worker_qpos:
+                d.qpos[self._worker_qpos[j]] = v
+        site = self.index.worker_grip_site
+        body = int(m.site_bodyid[site])
+        want_x = -np.asarray(point, dtype=float)  # the hand's local +x points back to the wrist
+        want_z = np.asarray(pinch, dtype=float)
+        goal = np.asarray(target, dtype=float)
+        qadr = [self._worker_qpos[j] for j in WORKER_ARM]
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        err = math.inf
+        for _ in range(150):
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            rot = d.xmat[body].reshape(3, 3)
+            zc = rot[:, 2]
+            z_goal = want_z if zc @ want_z >= 0 else -want_z
+            e_pos = goal - d.site_xpos[site]
+            e_rot = 0.5 * (np.cross(rot[:, 0], want_x) + np.cross(zc, z_goal))
+            err = float(np.linalg.norm(e_pos))
+            if err < 0.002 and np.linalg.norm(e_rot) < 0.01:
+                break
+            mujoco.mj_jacSite(m, d, jacp, jacr, site)
+            jac = np.vstack([jacp[:, self._worker_dof], 0.15 * jacr[:, self._worker_dof]])
+            e = np.concatenate([e_pos, 0.15 * e_rot])
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), e)
+            dq *= min(1.0, 0.2 / max(1e-9, float(np.max(np.abs(dq)))))
+            q = d.qpos[qadr] + dq
+            d.qpos[qadr] = np.clip(q, self._worker_range[:, 0], self._worker_range[:, 1])
+        return {j: float(d.qpos[a]) for j, a in zip(WORKER_ARM, qadr, strict=True)}, err
 
     # ---- layout and recorder ------------------------------------------------------------------
     def station_xy(self, j: int) -> tuple[float, float]:

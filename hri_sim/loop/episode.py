@@ -72,7 +72,13 @@ import numpy as np
 from hri_sim.cell import propositions
 from hri_sim.cell.backlog import BacklogParams, BacklogState
 from hri_sim.cell.executive import Executive, StepPlan
-from hri_sim.cell.humans import GAIT_SPEED, WorkerFigure, WorkerSchedule, WorkerState
+from hri_sim.cell.humans import (
+    GAIT_SPEED,
+    WorkerFigure,
+    WorkerHands,
+    WorkerSchedule,
+    WorkerState,
+)
 from hri_sim.cell.perception import PerceptionStats, Sensors, WorkerZone
 from hri_sim.cell.skills import Skills
 from hri_sim.cell.world import World
@@ -156,6 +162,7 @@ class Episode:
         glo, ghi = GAIT_SPEED
         self.worker_figure = WorkerFigure(scenario.cell.worker_xy,
                                           speed=float(r_init.uniform(glo, ghi)))
+        self.worker_figure.hands = WorkerHands(self.world, self._emit)
         self.people = People(scenario, self.world, r_people, self._emit)
         self.boxes = propositions.CellBoxes.from_stations(
             [self.world.station_xy(j) for j in range(self.params.positions + 1)],
@@ -187,7 +194,6 @@ class Episode:
         self.failed = 0
         self.worker_away = 0.0
         self._worker_present = True
-        self._put_down: list[str] = []
         self._pending_inputs: dict[str, int | bool] | None = None
         self._pending_result: Any = None
 
@@ -219,7 +225,7 @@ class Episode:
         p = propositions.percepts(
             self.sensors,
             self.boxes,
-            completed_items=frozenset(self.scenario.cell.work_items),
+            completed_items=frozenset(self.world.items()),  # one circulating kind (ITEMS.md)
             backlog_units=self.backlog_params.quantize(self.backlog),
             dropoff_success=None if result is None else result.dropoff_success,
             try_number=0 if result is None else result.try_number,
@@ -330,19 +336,11 @@ class Episode:
             self._send_backlog()
 
     def _worker_leaves_or_returns(self, present: bool) -> None:
-        """The worker leaves (putting her completed work down) or returns (picking it up)."""
-        world = self.world
+        """The worker leaves (her hand has put down what it held: she goes empty-handed) or
+        returns; nothing is moved for her."""
         if not present:
-            self._put_down = [n for n in self.scenario.cell.work_items
-                              if "hold" in world.item_welds(n)]
-            for k, item in enumerate(self._put_down):  # she puts her work down, stands up
-                world.place_item_on_desk(item, slot=k + 1)
             self._emit("worker", "the worker leaves for a break", "info")
             return
-        for name in self._put_down:
-            if world.holding() != name and not world.item_welds(name):
-                world.place_item_in_worker_hand(name)
-        self._put_down = []
         self._emit("worker", "the worker is back at her desk", "info")
 
     def deliver(self) -> None:

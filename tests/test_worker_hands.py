@@ -1,0 +1,134 @@
+"""The worker's hands in physics: no weld, no teleport; she takes deliverables out of the satchel,
+holds completed work out for the robot and puts down what she holds before a break (issue 13)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+import pytest
+
+from hri_sim.cell.humans import WorkerFigure, WorkerHands
+from hri_sim.cell.skills import Skills
+from hri_sim.cell.world import World
+
+DT = 0.1
+
+
+class Cell:
+    """A world, the robot's skills and the worker's body and hands, ticked as an episode does."""
+
+    def __init__(self) -> None:
+        self.world = World()
+        self.events: list[tuple[float, str, str]] = []
+        self.delivered: list[float] = []
+        w = self.world
+        self.skills = Skills(w, lambda: np.zeros((0, 2)), w.layout.work_items,
+                             w.layout.deliverables, self._emit,
+                             on_deliver=lambda: self.delivered.append(w.time))
+        self.figure = WorkerFigure(w.layout.worker_xy)
+        self.figure.hands = WorkerHands(w, self._emit)
+        self.contacts = 0
+        self.places: list[dict[str, str]] = []
+
+    def _emit(self, kind: str, text: str, level: str = "info") -> None:
+        self.events.append((round(self.world.time, 1), kind, text))
+
+    def tick(self, wants_present: bool = True) -> None:
+        w, fig = self.world, self.figure
+        if fig.step(DT, wants_present):
+            w.set_person_pose(w.layout.worker, fig.x, fig.y, fig.yaw)
+        w.set_worker_joint_targets(fig.joint_targets(DT, False))
+        w.step(round(DT / w.timestep))
+        self.contacts += w.robot_touches_people()
+        self.places.append(w.item_places())
+
+    def run(self, skill: object, wants: Callable[[float], bool] = lambda t: True,
+            limit: float = 120.0) -> None:
+        t0 = self.world.time
+        while skill.tick(DT) != "succeeded":  # type: ignore[attr-defined]
+            assert self.world.time - t0 < limit, "the skill never finished"
+            self.tick(wants(self.world.time))
+
+
+def _no_item_weld(world: World) -> None:
+    welds = [i for i in range(world.model.neq)
+             if world.model.eq_type[i] == mujoco.mjtEq.mjEQ_WELD]
+    names = [mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_EQUALITY, i) or ""
+             for i in range(world.model.neq)]
+    assert welds == [] and not any(n.startswith("hold_") for n in names)
+
+
+def test_a_hand_over_moves_an_item_from_the_satchel_to_her_desk_by_physics() -> None:
+    cell = Cell()
+    w = cell.world
+    _no_item_weld(w)
+    cell.run(cell.skills.navigate(w.layout.positions))
+    cell.run(cell.skills.hand_over())
+    for _ in range(100):  # she lays it down
+        cell.tick()
+    places = w.item_places()
+    assert len(cell.delivered) == 1 and cell.skills.counts["deliveries"] == 1
+    moved = [i for i in w.layout.deliverables if places[i] == "desk"]
+    assert len(moved) == 1, places  # exactly one left the satchel, and lies on her desk
+    assert sum(p == "satchel" for p in places.values()) == 1
+    seen = {p[moved[0]] for p in cell.places}
+    assert {"satchel", "worker_hand", "desk"} <= seen  # carried by her pads, not moved for her
+    assert w.teleports == 0 and cell.contacts == 0
+    assert all(p in ("satchel", "desk", "worker_hand") for ps in cell.places for p in ps.values())
+
+
+def test_she_holds_out_work_from_her_desk_and_the_robot_takes_it() -> None:
+    cell = Cell()
+    w = cell.world
+    oldest = cell.figure.hands.desk_order[0]
+    cell.run(cell.skills.navigate(w.layout.positions))
+    cell.run(cell.skills.take_work())
+    assert w.holding() == oldest and w.item_place(oldest) == "gripper"
+    assert w.worker_item() is None  # she let go
+    assert cell.skills.counts["pickups"] == 1
+    assert any(p[oldest] == "worker_hand" for p in cell.places)
+    assert w.teleports == 0 and cell.contacts == 0
+    _no_item_weld(w)
+
+
+def test_no_offer_no_pickup_and_the_robot_is_free() -> None:
+    cell = Cell()
+    w = cell.world
+    for item in w.layout.work_items:  # set-up: nothing on her desk to offer
+        w._resetting = True
+        w.set_item_pose(item, (0.0, 3.0 + 0.3 * w.layout.work_items.index(item), 0.1))
+        w._resetting = False
+    cell.figure.hands.desk_order.clear()
+    cell.run(cell.skills.navigate(w.layout.positions))
+    cell.run(cell.skills.take_work(), limit=40.0)
+    assert w.holding() is None and cell.skills.counts["pickups"] == 0
+    assert any("could not grasp" in text for _, _, text in cell.events)
+
+
+def test_a_break_during_the_hand_over_leaves_every_item_accounted_for() -> None:
+    cell = Cell()
+    w = cell.world
+    cell.run(cell.skills.navigate(w.layout.positions))
+    skill = cell.skills.hand_over()
+    start: list[float] = []
+
+    def wants(t: float) -> bool:  # she decides to leave once she pinches the deliverable
+        if not start and w.worker_item() is not None:
+            start.append(t)
+        return not start
+
+    cell.run(skill, wants)
+    for _ in range(150):
+        cell.tick(False)
+    assert start, "she never took hold of a deliverable"
+    assert cell.figure.phase in ("walking_out", "away")  # she left ...
+    assert w.worker_item() is None  # ... with empty hands
+    places = w.item_places()
+    assert set(places.values()) <= {"satchel", "desk"}, places  # nothing dropped or lost
+    assert sum(p == "desk" for p in places.values()) == 3
+    assert w.teleports == 0 and cell.contacts == 0
+    # the robot is free: the hand-over ended and it stands back on its station
+    x, y, _ = w.robot.base_pose()
+    assert (x, y) == pytest.approx(w.station_xy(w.layout.positions), abs=0.05)

@@ -142,9 +142,12 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
     tape = Tape()
     s = run_episode(sc, seed=0, duration=125.0, observers=[tape])
     assert s.guarantee_violations == () and s.assumption_violations == ()
-    # away from her desk for the 60 s break plus standing up, walking back and sitting down
-    assert s.pickups == 1 and 60.0 < s.worker_away_seconds < 66.0
-    paused = [r for r in tape.records if r.paused > 50.0]
+    # away from her desk for the 60 s break plus standing up, walking back and sitting down,
+    # less the seconds she first spends laying down the deliverable she was taking (she
+    # leaves with empty hands)
+    assert s.pickups == 1 and 45.0 < s.worker_away_seconds < 66.0
+    assert s.teleports == 0 and "floor" not in s.items.values()
+    paused = [r for r in tape.records if r.paused > 40.0]
     assert len(paused) == 1 and "take completed work" in tape.records[paused[0].step - 1].action
     texts = [t for k, t, _ in tape.events if k == "worker"]
     assert "worker absent: waiting" in texts and "worker present: resuming" in texts

@@ -79,9 +79,25 @@ def test_a_hand_over_moves_an_item_from_the_satchel_to_her_desk_by_physics() -> 
     assert all(p in ("satchel", "desk", "worker_hand") for ps in cell.places for p in ps.values())
 
 
-def test_she_holds_out_work_from_her_desk_and_the_robot_takes_it() -> None:
+def _set_up(world: World, fn: Callable[[], None]) -> None:
+    """Runs set-up teleports (before the episode: not counted)."""
+    world._resetting = True
+    fn()
+    world._resetting = False
+    world.forward()
+
+
+@pytest.mark.parametrize("kind", ["box", "folder"])
+def test_she_holds_out_work_from_her_desk_and_the_robot_takes_it(kind: str) -> None:
     cell = Cell()
     w = cell.world
+    if kind == "folder":  # one circulating kind: a delivered folder comes back as work
+        def only_a_folder() -> None:
+            for k, name in enumerate(w.layout.work_items):
+                w.place_item_on_counter(name, slot=k)
+            w.place_item_on_desk("deliverable_0", slot=2)
+        _set_up(w, only_a_folder)
+        cell.figure.hands.desk_order[:] = ["deliverable_0"]
     oldest = cell.figure.hands.desk_order[0]
     cell.run(cell.skills.navigate(w.layout.positions))
     cell.run(cell.skills.take_work())
@@ -96,10 +112,10 @@ def test_she_holds_out_work_from_her_desk_and_the_robot_takes_it() -> None:
 def test_no_offer_no_pickup_and_the_robot_is_free() -> None:
     cell = Cell()
     w = cell.world
-    for item in w.layout.work_items:  # set-up: nothing on her desk to offer
-        w._resetting = True
-        w.set_item_pose(item, (0.0, 3.0 + 0.3 * w.layout.work_items.index(item), 0.1))
-        w._resetting = False
+    def nothing_on_her_desk() -> None:
+        for k, name in enumerate(w.layout.work_items):
+            w.place_item_on_counter(name, slot=k)
+    _set_up(w, nothing_on_her_desk)
     cell.figure.hands.desk_order.clear()
     cell.run(cell.skills.navigate(w.layout.positions))
     cell.run(cell.skills.take_work(), limit=40.0)
@@ -132,3 +148,36 @@ def test_a_break_during_the_hand_over_leaves_every_item_accounted_for() -> None:
     # the robot is free: the hand-over ended and it stands back on its station
     x, y, _ = w.robot.base_pose()
     assert (x, y) == pytest.approx(w.station_xy(w.layout.positions), abs=0.05)
+
+
+def test_paper_bl30_teleports_are_only_the_inventorys_restocks() -> None:
+    from hri_sim.loop.controllers import Recovering, controller_for
+    from hri_sim.loop.episode import Episode
+    from hri_sim.loop.scenario import load
+    from hri_sim.resources import resolve_scenario
+
+    scenario = load(resolve_scenario("paper_bl30"))
+    episode = Episode(scenario, seed=0, duration=150.0)
+    world, skills = episode.world, episode.skills
+    restocked: list[int] = []
+    restock = skills.restock
+
+    def counted() -> None:  # the clerk's remaining teleports, counted where they happen
+        before = world.teleports
+        restock()
+        restocked.append(world.teleports - before)
+
+    skills.restock = counted  # type: ignore[method-assign]
+    driver = Recovering(controller_for(scenario.game, "synthesized", scenario.episode.strategy),
+                        episode.params, mode="strategy", emit=episode._emit)
+    inputs = episode.start()
+    episode.commit(driver.initial(inputs), driver.mode)
+    while (inputs := episode.advance()) is not None:
+        episode.commit(driver.move(inputs), driver.mode)
+    s = episode.summary("synthesized")
+    episode.end(s)
+    assert s.deliveries >= 1 and s.pickups >= 1 and s.dropoffs >= 1
+    assert s.guarantee_violations == ()
+    assert s.teleports == sum(restocked)  # nothing of the worker's is a pose write
+    assert all(p != "floor" for p in s.items.values()), s.items
+    _no_item_weld(world)

@@ -214,6 +214,12 @@ class ItemsMixin:
         n = float(np.linalg.norm(ax))
         return ax / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
 
+    def item_extent(self, name: str) -> np.ndarray:
+        """The item's half extents (m) along the world axes x, y, z (of its box, as it lies)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        g = min(self._item_geoms(name))
+        return np.abs(self.data.geom_xmat[g].reshape(3, 3)) @ self.model.geom_size[g]
+
     def item_speed(self, name: str) -> float:
         """The item's linear speed (m/s)."""
         v = self.index.item_dof[name]

@@ -184,6 +184,9 @@ behind the base centre) then stops 1.5 cm short of the desk's edge (the satchel 
 contact: bumping the desk would shake deliverables out)."""
 REACH_LIFT = 0.45
 """arm_lift (m) at which the arm swings out toward the worker: the hand passes above the desk."""
+GRASP_DEPTH = 0.06
+"""How far (m) inside an item's near edge the robot's grasp site goes (its palm stays 2.5 cm
+clear of the edge: the grasp site lies 0.085 m beyond the palm)."""
 HANDOVER_WAIT = 25.0
 """Longest wait (s) at the desk with the satchel presented for the worker to take an item."""
 OFFER_WAIT = 15.0
@@ -373,7 +376,11 @@ class Skills:
             def target() -> np.ndarray:
                 if not chosen:  # nothing offered: stay where the hand is
                     return np.asarray(world.robot.hand_position())
-                return np.asarray(world.item_position(chosen[0])) + np.asarray(offset)
+                # the fingers close GRASP_DEPTH m inside the item's near edge: deeper, the
+                # palm would push a long item (a folder held out edgewise) out of her pinch
+                depth = max(0.0, float(world.item_extent(chosen[0])[0]) - GRASP_DEPTH)
+                return (np.asarray(world.item_position(chosen[0])) + np.asarray(offset)
+                        - np.array([depth, 0.0, 0.0]))
             return target
 
         def picked() -> None:

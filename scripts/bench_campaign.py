@@ -8,7 +8,10 @@ Usage::
 Abstract: a fresh process per measurement (``hri-sim``-like cold start: build the game,
 synthesize, then play), for the synthesized and the naive controller, with 1 and 2 workers;
 the rate counts the whole campaign wall time. Physics: the same campaign with 1 and 2
-workers (skipped while ``hri_sim.loop.episode.run_episode`` does not exist).
+workers (skipped while ``hri_sim.loop.episode.run_episode`` does not exist). Warm: in this
+process, one cached game per controller, 200 warm-up episodes, then the best of 3 batches of
+300 episodes (the figure a test used to time: about 1000/s for the synthesized controller
+on one quiet core); the naive controller's rate in the same run is the baseline.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,6 +50,30 @@ def _measure(**kw: object) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def _warm_rates(steps: int, batch: int = 300, rounds: int = 3) -> dict[str, float]:
+    """In-process episodes per second of the synthesized and the naive controller, warm caches."""
+    sys.path.insert(0, str(ROOT))
+    from hri_sim.game.abstract import AbstractGame, run_abstract_episode, synthesized_controller
+    from hri_sim.game.generate import generate
+    from hri_sim.game.naive import NaiveController
+    from hri_sim.game.params import WorkCellParams
+
+    spec = generate(WorkCellParams(initial_backlog=(9, 26)))
+    games = {"synthesized": AbstractGame(spec, synthesized_controller(spec)[0], response_bound=38),
+             "naive": AbstractGame(spec, NaiveController.for_spec(spec))}
+    for game in games.values():
+        for s in range(200):
+            run_abstract_episode(game, seed=s, steps=steps)
+    best = dict.fromkeys(games, float("inf"))
+    for r in range(rounds):  # rotated: neither controller always runs first
+        for name in (list(games) if r % 2 == 0 else list(games)[::-1]):
+            t0 = time.perf_counter()
+            for s in range(batch):
+                run_abstract_episode(games[name], seed=10_000 + s, steps=steps)
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return {name: batch / t for name, t in best.items()}
+
+
 def _physics_available() -> bool:
     sys.path.insert(0, str(ROOT))
     from hri_sim.testing import physics_available
@@ -66,6 +94,9 @@ def main() -> int:
     a = p.parse_args()
     t_d = 10.0
     rows: list[dict] = []
+    warm = _warm_rates(a.steps)
+    print(f"warm, in process ({a.steps} steps): synthesized {warm['synthesized']:.0f} episodes/s, "
+          f"naive {warm['naive']:.0f} episodes/s, ratio {warm['synthesized'] / warm['naive']:.2f}")
     for controller in ("synthesized", "naive"):
         for workers in (1, 2):
             r = _measure(scenario=a.scenario, episodes=a.episodes, seed=a.seed, workers=workers,
@@ -86,7 +117,7 @@ def main() -> int:
     print("(wall s: the campaign itself; with setup s: plus loading the scenario and "
           "synthesizing the strategy)")
     phys = [r for r in rows if r["mode"] == "physics"]
-    result: dict = {"rows": rows, "abstract_steps": a.steps}
+    result: dict = {"rows": rows, "abstract_steps": a.steps, "warm_episodes_per_second": warm}
     if len(phys) == 2:
         result["physics_speedup_1_to_2"] = phys[0]["wall_seconds"] / phys[1]["wall_seconds"]
         print(f"physics speed-up 1 -> 2 workers: {result['physics_speedup_1_to_2']:.2f}x")

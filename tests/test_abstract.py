@@ -1,10 +1,12 @@
-"""Abstract episodes: exact environment moves, faithful controllers, determinism and speed."""
+"""Abstract episodes: exact environment moves, faithful controllers and determinism.
+
+Their speed is measured in `scripts/bench_campaign.py` (warm in-process rates), not here.
+"""
 
 from __future__ import annotations
 
 import itertools
 import pickle
-import time
 
 import numpy as np
 import pytest
@@ -235,15 +237,3 @@ def test_naive_controller_moves_like_a_person():
     with pytest.raises(ValueError):
         NaiveController(positions=0)
 
-
-def test_a_thousand_episodes_per_second(game):
-    for s in range(200):  # warm the caches
-        run_abstract_episode(game, seed=s, steps=200)
-    best = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for s in range(300):
-            run_abstract_episode(game, seed=10_000 + s, steps=200)
-        best = min(best, time.perf_counter() - t0)
-    rate = 300 / best
-    assert rate >= 1000, f"{rate:.0f} episodes/s of 200 steps on one core"

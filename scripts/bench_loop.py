@@ -60,6 +60,69 @@ def bare_steps_per_second(scenario: object, seconds: float) -> tuple[float, floa
     return batches * n / wall, batches * n / max(cpu, 1e-9)
 
 
+@dataclasses.dataclass
+class LoopRun:
+    """One measured closed-loop episode with bare ``mj_step`` before and after it."""
+
+    scenario: object
+    summary: object
+    clock: _Clock
+    bare_before: tuple[float, float]
+    bare_after: tuple[float, float]
+
+    @property
+    def bare(self) -> float:
+        """Bare steps per wall second (the better of before and after)."""
+        return max(self.bare_before[0], self.bare_after[0])
+
+    @property
+    def bare_cpu(self) -> float:
+        """Bare steps per CPU second (the better of before and after)."""
+        return max(self.bare_before[1], self.bare_after[1])
+
+    @property
+    def loop(self) -> float:
+        """The loop's physics steps per wall second."""
+        return self.summary.physics_steps / self.clock.wall  # type: ignore[attr-defined]
+
+    @property
+    def loop_cpu(self) -> float:
+        """The loop's physics steps per CPU second."""
+        return self.summary.physics_steps / self.clock.cpu  # type: ignore[attr-defined]
+
+    def ratios(self) -> dict[str, object]:
+        """The figures both loop benchmarks print."""
+        return {
+            "loop_steps_per_second": round(self.loop),
+            "bare_steps_per_second": round(self.bare),
+            "bare_before_after": [round(self.bare_before[0]), round(self.bare_after[0])],
+            "ratio_to_bare": round(self.loop / self.bare, 3),
+            "ratio_to_bare_cpu": round(self.loop_cpu / self.bare_cpu, 3),
+        }
+
+
+def measure_loop(prog: str, path: str, *, seed: int, duration: float | None,
+                 bare_seconds: float, physics_dt: float | None = None) -> LoopRun | None:
+    """Loads a scenario, runs it once (bare stepping before and after); None on a bad file."""
+    from hri_sim.loop.episode import run_episode
+    from hri_sim.loop.scenario import ScenarioError, load
+
+    try:
+        scenario = load(path)
+    except ScenarioError as e:
+        print(f"{prog}: {e}", file=sys.stderr)
+        return None
+    if physics_dt is not None:
+        timing = dataclasses.replace(scenario.timing, physics_dt=physics_dt)
+        scenario = dataclasses.replace(scenario, timing=timing)
+    run_episode(scenario, seed=seed, duration=1.0)  # solve the game once (cached)
+    before = bare_steps_per_second(scenario, bare_seconds)
+    clock = _Clock()
+    summary = run_episode(scenario, seed=seed, duration=duration, observers=[clock])
+    after = bare_steps_per_second(scenario, bare_seconds)
+    return LoopRun(scenario, summary, clock, before, after)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Runs the benchmark and prints the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -73,26 +136,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
 
-    from hri_sim.loop.episode import run_episode
-    from hri_sim.loop.scenario import ScenarioError, load
-
-    try:
-        scenario = load(args.scenario)
-    except ScenarioError as e:
-        print(f"bench_loop: {e}", file=sys.stderr)
+    run = measure_loop("bench_loop", args.scenario, seed=args.seed, duration=args.duration,
+                       bare_seconds=args.bare_seconds, physics_dt=args.physics_dt)
+    if run is None:
         return 2
-    if args.physics_dt is not None:
-        timing = dataclasses.replace(scenario.timing, physics_dt=args.physics_dt)
-        scenario = dataclasses.replace(scenario, timing=timing)
-    run_episode(scenario, seed=args.seed, duration=1.0)  # solve the game once (cached)
-    bare_before = bare_steps_per_second(scenario, args.bare_seconds)
-    clock = _Clock()
-    summary = run_episode(scenario, seed=args.seed, duration=args.duration, observers=[clock])
-    bare_after = bare_steps_per_second(scenario, args.bare_seconds)
-    bare = max(bare_before[0], bare_after[0])
-    bare_cpu = max(bare_before[1], bare_after[1])
-    loop = summary.physics_steps / clock.wall
-    loop_cpu = summary.physics_steps / clock.cpu
+    scenario, summary, clock = run.scenario, run.summary, run.clock
     result = {
         "scenario": summary.scenario,
         "physics_dt": scenario.timing.physics_dt,
@@ -102,14 +150,10 @@ def main(argv: list[str] | None = None) -> int:
         "real_time_factor": round(summary.sim_seconds / summary.wall_seconds, 1),
         "physics_steps": summary.physics_steps,
         "spec_steps": summary.spec_steps,
-        "loop_steps_per_second": round(loop),
-        "bare_steps_per_second": round(bare),
-        "bare_before_after": [round(bare_before[0]), round(bare_after[0])],
-        "ratio_to_bare": round(loop / bare, 3),
+        **run.ratios(),
         "loop_cpu_seconds": round(clock.cpu, 3),
-        "loop_steps_per_cpu_second": round(loop_cpu),
-        "bare_steps_per_cpu_second": round(bare_cpu),
-        "ratio_to_bare_cpu": round(loop_cpu / bare_cpu, 3),
+        "loop_steps_per_cpu_second": round(run.loop_cpu),
+        "bare_steps_per_cpu_second": round(run.bare_cpu),
         "deliveries": summary.deliveries,
         "guarantee_violations": len(summary.guarantee_violations),
         "assumption_violations": len(summary.assumption_violations),

@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from bench_loop import _Clock, bare_steps_per_second  # noqa: E402
+from bench_loop import measure_loop  # noqa: E402
 
 SIZES = ((64, 48), (96, 72), (160, 120), (320, 240))
 
@@ -77,23 +77,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
 
-    from hri_sim.loop.episode import run_episode
-    from hri_sim.loop.scenario import ScenarioError, load
-
-    try:
-        scenario = load(args.scenario)
-    except ScenarioError as e:
-        print(f"bench_perception: {e}", file=sys.stderr)
+    run = measure_loop("bench_perception", args.scenario, seed=args.seed,
+                       duration=args.duration, bare_seconds=args.bare_seconds)
+    if run is None:
         return 2
-    run_episode(scenario, seed=args.seed, duration=1.0)  # solve the game once (cached)
-    bare_before = bare_steps_per_second(scenario, args.bare_seconds)
-    clock = _Clock()
-    summary = run_episode(scenario, seed=args.seed, duration=args.duration, observers=[clock])
-    bare_after = bare_steps_per_second(scenario, args.bare_seconds)
-    bare = max(bare_before[0], bare_after[0])
-    bare_cpu = max(bare_before[1], bare_after[1])
-    loop = summary.physics_steps / clock.wall
-    loop_cpu = summary.physics_steps / clock.cpu
+    scenario, summary, clock = run.scenario, run.summary, run.clock
     costs = {f"{w}x{h}": round(frame_ms(scenario, w, h, args.frames), 3) for w, h in SIZES}
     default = f"{scenario.perception.camera_width}x{scenario.perception.camera_height}"
     per_frame = costs.get(default) or frame_ms(scenario, scenario.perception.camera_width,
@@ -105,11 +93,7 @@ def main(argv: list[str] | None = None) -> int:
         "physics_steps": summary.physics_steps,
         "camera_frames": summary.camera_frames,
         "frames_per_sim_second": round(summary.camera_frames / summary.sim_seconds, 3),
-        "loop_steps_per_second": round(loop),
-        "bare_steps_per_second": round(bare),
-        "bare_before_after": [round(bare_before[0]), round(bare_after[0])],
-        "ratio_to_bare": round(loop / bare, 3),
-        "ratio_to_bare_cpu": round(loop_cpu / bare_cpu, 3),
+        **run.ratios(),
         "frame_ms_by_size": costs,
         "frame_ms_default": round(per_frame, 3),
         "rendering_share_of_loop_wall": round(

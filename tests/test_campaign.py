@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import pickle
+import signal
 import textwrap
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -221,3 +225,51 @@ def test_physics_campaign_replays_with_hri_sim_run():
                         controller="naive")
     assert len(again.guarantee_violations) == results[1].guarantee_violations
     assert again.deliveries == results[1].deliveries
+
+
+def _descendants(pid: int) -> list[int]:
+    """PIDs of the live processes below `pid` (read from /proc)."""
+    parent: dict[int, int] = {}
+    for p in os.listdir("/proc"):
+        if p.isdigit():
+            try:
+                with open(f"/proc/{p}/stat", encoding="ascii", errors="replace") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if fields[0] not in ("Z", "X"):
+                parent[int(p)] = int(fields[1])
+    out, frontier = [], {pid}
+    while frontier:
+        frontier = {c for c, pp in parent.items() if pp in frontier}
+        out += sorted(frontier)
+    return out
+
+
+@pytest.mark.skipif(not HAS_EPISODE, reason="hri_sim.loop.episode (physics loop) not available yet")
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="finds the pool's workers through /proc")
+def test_a_killed_local_worker_has_its_episodes_rerun_not_lost_nor_counted_twice():
+    kw = {"seed": 2, "duration": 20.0, "controller": "naive"}
+    killed: list[int] = []
+
+    def kill_one() -> None:
+        deadline = time.monotonic() + 60
+        while not killed and time.monotonic() < deadline:
+            workers = _descendants(os.getpid())
+            if workers:
+                time.sleep(0.5)  # into an episode
+                os.kill(workers[-1], signal.SIGKILL)
+                killed.append(workers[-1])
+            time.sleep(0.02)
+
+    killer = threading.Thread(target=kill_one)
+    killer.start()
+    try:
+        pooled, results = run_campaign(RANDOMIZED, 4, workers=2, **kw)
+    finally:
+        killer.join()
+    assert killed, "no pool worker was seen"
+    one, r_one = run_campaign(RANDOMIZED, 4, workers=1, **kw)
+    assert [r.index for r in results] == [0, 1, 2, 3] and pooled.errors == ()
+    assert pooled.to_dict(timing=False) == one.to_dict(timing=False)
+    assert results == r_one

@@ -21,6 +21,7 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -430,21 +431,53 @@ def _forks() -> bool:
     return sys.version_info < (3, 12) and "fork" in multiprocessing.get_all_start_methods()
 
 
+POOL_RESTARTS = 3
+"""Times the local engine replaces a process pool whose worker died (killed, out of memory)."""
+
+
 def _execute(chunks: list[list[EpisodeTask]],
              workers: int) -> Iterable[list[EpisodeResult | EpisodeError]]:
+    """Runs the chunks, yielding each one's outcomes as it finishes.
+
+    A worker process that dies (SIGKILL, the out-of-memory killer) breaks the whole pool: every
+    chunk not yet finished fails with ``BrokenProcessPool``. Those chunks are resubmitted to a
+    fresh pool (up to `POOL_RESTARTS` times); a finished chunk is never run again, so nothing is
+    lost or counted twice. Past the last restart each unfinished episode becomes an
+    :class:`EpisodeError` that says so, and the campaign reports the rest.
+    """
     if workers == 1:
         for c in chunks:
             yield run_chunk_safe(c)
         return
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context())
-    try:
-        futures = [pool.submit(run_chunk_safe, c) for c in chunks]
-        for f in as_completed(futures):
-            yield f.result()
-    except BaseException:  # an error or Ctrl-C: do not wait for the remaining episodes
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown(wait=True)
+    pending = dict(enumerate(chunks))
+    restarts = 0
+    while pending:
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)),
+                                   mp_context=_mp_context())
+        broken: BaseException | None = None
+        try:
+            futures = {pool.submit(run_chunk_safe, c): i for i, c in pending.items()}
+            for f in as_completed(futures):
+                try:
+                    batch = f.result()
+                except BrokenProcessPool as e:
+                    broken = e
+                    continue
+                del pending[futures[f]]
+                yield batch
+        except BaseException:  # an error or Ctrl-C: do not wait for the remaining episodes
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
+        if broken is None:
+            return
+        restarts += 1
+        if restarts > POOL_RESTARTS:
+            why = (f"WorkerLost: a worker process died (killed or out of memory) "
+                   f"{restarts} times; the episode was not finished")
+            for c in pending.values():
+                yield [EpisodeError(t.index, t.seed, why, repr(broken), t.duration) for t in c]
+            return
 
 
 # --------------------------------------------------------------------------- printing

@@ -227,8 +227,9 @@ def test_physics_campaign_replays_with_hri_sim_run():
     assert again.deliveries == results[1].deliveries
 
 
-def _descendants(pid: int) -> list[int]:
-    """PIDs of the live processes below `pid` (read from /proc)."""
+def _pool_workers(pid: int) -> list[int]:
+    """PIDs of the pool's worker processes below `pid` (read from /proc): the leaves of its
+    process tree, without multiprocessing's resource tracker and fork server."""
     parent: dict[int, int] = {}
     for p in os.listdir("/proc"):
         if p.isdigit():
@@ -239,10 +240,19 @@ def _descendants(pid: int) -> list[int]:
                 continue
             if fields[0] not in ("Z", "X"):
                 parent[int(p)] = int(fields[1])
-    out, frontier = [], {pid}
+    below, frontier = [], {pid}
     while frontier:
         frontier = {c for c, pp in parent.items() if pp in frontier}
-        out += sorted(frontier)
+        below += sorted(frontier)
+    out = []
+    for c in below:
+        try:
+            cmd = Path(f"/proc/{c}/cmdline").read_bytes()
+        except OSError:
+            continue
+        helper = b"resource_tracker" in cmd or (parent[c] == pid and b"forkserver" in cmd)
+        if not helper and c not in parent.values():
+            out.append(c)
     return out
 
 
@@ -255,7 +265,7 @@ def test_a_killed_local_worker_has_its_episodes_rerun_not_lost_nor_counted_twice
     def kill_one() -> None:
         deadline = time.monotonic() + 60
         while not killed and time.monotonic() < deadline:
-            workers = _descendants(os.getpid())
+            workers = _pool_workers(os.getpid())
             if workers:
                 time.sleep(0.5)  # into an episode
                 os.kill(workers[-1], signal.SIGKILL)

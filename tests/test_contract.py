@@ -21,6 +21,24 @@ def test_import_hri_sim_is_cheap() -> None:
     assert out == ""
 
 
+@pytest.mark.parametrize("command", ["run", "campaign", "model", "scenarios"])
+def test_subcommand_help_loads_no_numerics(command: str) -> None:
+    code = "\n".join([
+        "import sys",
+        "from hri_sim.cli import main",
+        "try:",
+        f"    main([{command!r}, '--help'])",
+        "except SystemExit:",
+        "    pass",
+        "heavy = [m for m in ('mujoco', 'dd', 'numpy', 'rerun', 'hri_sim.loop.scenario')",
+        "         if m in sys.modules]",
+        "print(','.join(heavy), file=sys.stderr)"])
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True, timeout=60)
+    assert "usage:" in proc.stdout
+    assert proc.stderr.strip() == "", f"hri-sim {command} --help imported {proc.stderr.strip()}"
+
+
 def test_run_episode_and_load_scenario_from_the_package() -> None:
     import mujoco
 

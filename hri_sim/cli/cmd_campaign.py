@@ -6,17 +6,13 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from hri_sim.cli.numbers import MAX_DURATION, number_problem
-from hri_sim.loop.campaign import (
-    CampaignError,
-    CampaignInterrupted,
-    EpisodeResult,
-    format_table,
-    run_campaign,
-)
-from hri_sim.loop.controllers import CONTROLLERS
+from hri_sim.loop.names import CONTROLLERS
+
+if TYPE_CHECKING:  # pragma: no cover
+    from hri_sim.loop.campaign import EpisodeResult
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -77,6 +73,12 @@ def run(args: argparse.Namespace) -> int:
     1 when some episodes raised (each reported with its seed and replay command; the others
     ran), 130 on Ctrl-C (after printing the summary of the episodes that finished)."""
     from hri_sim.cli.output import is_stdout, output_problem
+    from hri_sim.loop.campaign import (  # not for --help: campaigns pull in numpy
+        CampaignError,
+        CampaignInterrupted,
+        format_table,
+        run_campaign,
+    )
 
     if args.episodes < 0:
         print(f"hri-sim campaign: --episodes must be >= 0, got {args.episodes}", file=sys.stderr)

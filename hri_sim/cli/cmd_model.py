@@ -9,11 +9,10 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from hri_sim.cell.layout import CellLayout
 from hri_sim.errors import HriSimError, ScenarioError
-from hri_sim.loop import scenario
 
 if TYPE_CHECKING:  # pragma: no cover
+    from hri_sim.cell.layout import CellLayout
     from hri_sim.cell.world import World
 
 CHECK_SECONDS = 60.0
@@ -42,6 +41,9 @@ class _UserError(HriSimError):
 
 def _layout_from(path: Path | None) -> CellLayout:
     """Returns the scenario's layout (the paper's N = 3 cell without a scenario)."""
+    from hri_sim.cell.layout import CellLayout  # not for --help: layouts pull in numpy
+    from hri_sim.loop import scenario
+
     if path is None:
         return CellLayout.paper()
     from hri_sim.resources import resolve_scenario

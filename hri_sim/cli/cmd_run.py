@@ -12,9 +12,7 @@ from typing import Any
 
 from hri_sim.cli.numbers import MAX_DURATION, number_problem
 from hri_sim.errors import ScenarioError
-from hri_sim.loop.controllers import CONTROLLERS
-from hri_sim.loop.scenario import load
-from synthesis.strategy import Unrealizable
+from hri_sim.loop.names import CONTROLLERS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -129,6 +127,9 @@ def format_summary(s: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Runs the episode; exit 0 when it ran (whatever the monitors found), 2 on bad input."""
+    from hri_sim.loop.scenario import load  # not for --help: scenarios pull in numpy
+    from synthesis.strategy import Unrealizable
+
     try:
         scenario = load(args.scenario)
     except ScenarioError as e:

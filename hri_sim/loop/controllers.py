@@ -22,6 +22,7 @@ from hri_sim.game.motion import synthesize_for
 from hri_sim.game.naive import NaiveController
 from hri_sim.game.params import WorkCellParams
 from hri_sim.game.pure import PureController, synthesized_controller
+from hri_sim.loop.names import CONTROLLERS
 from synthesis.fixpoint import solve
 from synthesis.game import compile_spec
 from synthesis.spec import Spec
@@ -40,8 +41,6 @@ __all__ = [
     "solved",
 ]
 
-CONTROLLERS = ("synthesized", "naive")
-"""The controllers a scenario, ``hri-sim run`` and ``hri-sim campaign`` can name."""
 
 
 @runtime_checkable

@@ -72,7 +72,7 @@
         <position kp="400" dampratio="1"/>
       </default>
       <default class="worker/pad">
-        <geom type="box" contype="0" conaffinity="1" condim="4" group="1" size="0.02 0.014999999999999999 0.0030000000000000001" friction="1.5 0.050000000000000003 0.001" solref="0.0040000000000000001 1" rgba="0.90000000000000002 0.75 0.65000000000000002 1"/>
+        <geom type="box" contype="0" conaffinity="1" condim="4" group="1" size="0.02 0.0080000000000000002 0.0030000000000000001" friction="1.5 0.050000000000000003 0.001" solref="0.0040000000000000001 1" rgba="0.90000000000000002 0.75 0.65000000000000002 1"/>
       </default>
     </default>
     <default class="work_0/"/>
@@ -261,13 +261,13 @@
                 <geom name="worker/palm_right" class="worker/worker" type="box" size="0.059999999999999998 0.044999999999999998 0.012" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
                 <site name="worker/hand_site" class="worker/" group="5" pos="0 0 0.012" size="0.02"/>
                 <site name="worker/grip_site" class="worker/" group="5" pos="-0.10000000000000001 0 0" size="0.014999999999999999"/>
-                <body name="worker/pad_a" pos="-0.10000000000000001 0 0.029999999999999999" gravcomp="1">
-                  <joint name="worker/pad_a" class="worker/" type="slide" axis="0 0 -1" range="0 0.029999999999999999" armature="0.01" damping="5"/>
+                <body name="worker/pad_a" pos="-0.10000000000000001 0 0.11" gravcomp="1">
+                  <joint name="worker/pad_a" class="worker/" type="slide" axis="0 0 -1" range="0 0.11" armature="0.01" damping="5"/>
                   <inertial pos="0 0 0" mass="0.02" diaginertia="1.0000000000000001e-05 1.0000000000000001e-05 1.0000000000000001e-05"/>
                   <geom name="worker/pad_a" class="worker/pad"/>
                 </body>
-                <body name="worker/pad_b" pos="-0.10000000000000001 0 -0.029999999999999999" gravcomp="1">
-                  <joint name="worker/pad_b" class="worker/" type="slide" axis="0 0 1" range="0 0.029999999999999999" armature="0.01" damping="5"/>
+                <body name="worker/pad_b" pos="-0.10000000000000001 0 -0.11" gravcomp="1">
+                  <joint name="worker/pad_b" class="worker/" type="slide" axis="0 0 1" range="0 0.11" armature="0.01" damping="5"/>
                   <inertial pos="0 0 0" mass="0.02" diaginertia="1.0000000000000001e-05 1.0000000000000001e-05 1.0000000000000001e-05"/>
                   <geom name="worker/pad_b" class="worker/pad"/>
                 </body>
@@ -321,8 +321,8 @@
     <position name="worker/elbow" class="worker/worker" ctrlrange="-0.59999999999999998 2.2999999999999998" joint="worker/elbow" kp="1500"/>
     <position name="worker/wrist" class="worker/worker" ctrlrange="-1.7 1" joint="worker/wrist" kp="300"/>
     <position name="worker/twist" class="worker/worker" ctrlrange="-1.8999999999999999 1.8999999999999999" joint="worker/twist" kp="300"/>
-    <position name="worker/pad_a" class="worker/" ctrlrange="0 0.029999999999999999" forcerange="-15 15" joint="worker/pad_a" kp="600" dampratio="1"/>
-    <position name="worker/pad_b" class="worker/" ctrlrange="0 0.029999999999999999" forcerange="-15 15" joint="worker/pad_b" kp="600" dampratio="1"/>
+    <position name="worker/pad_a" class="worker/" ctrlrange="0 0.11" forcerange="-15 15" joint="worker/pad_a" kp="600" dampratio="1"/>
+    <position name="worker/pad_b" class="worker/" ctrlrange="0 0.11" forcerange="-15 15" joint="worker/pad_b" kp="600" dampratio="1"/>
   </actuator>
   <sensor>
     <force name="hsrb/wrist_ft_sensor_force" site="hsrb/wrist_ft_sensor"/>
@@ -332,6 +332,6 @@
     <jointpos name="hsrb/hand_motor_joint_pos" joint="hsrb/hand_motor_joint"/>
   </sensor>
   <keyframe>
-    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 0 0 0 0 0 0 4.25 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 4.1499999999999995 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0 0 0 0 0 0 0"/>
+    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 0 0 0 0 0 0 4.25 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 4.1499999999999995 -0.34999999999999998 0.79000000000000004 0.70710678118654757 0 0 0.70710678118654757 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0 0 0 0 0 0.070000000000000007 0.070000000000000007"/>
   </keyframe>
 </mujoco>

@@ -18,7 +18,7 @@
     <!-- Finger pads: soft rubbery boxes that pinch by friction (condim 4: torsional friction
          keeps a pinched item from swinging about the pinch axis). -->
     <default class="pad">
-      <geom type="box" size="0.02 0.015 0.003" contype="0" conaffinity="1" condim="4"
+      <geom type="box" size="0.02 0.008 0.003" contype="0" conaffinity="1" condim="4"
         friction="1.5 0.05 0.001" solref="0.004 1" rgba="0.9 0.75 0.65 1" group="1"/>
     </default>
   </default>
@@ -86,14 +86,14 @@
               <!-- Pinch: two pads beyond the fingertips, facing each other across the palm's
                    normal (thumb above, fingers below); each slides toward the other. -->
               <site name="grip_site" pos="-0.1 0 0" size="0.015" group="5"/>
-              <body name="pad_a" pos="-0.1 0 0.03" gravcomp="1">
-                <joint name="pad_a" type="slide" axis="0 0 -1" range="0 0.03" armature="0.01"
+              <body name="pad_a" pos="-0.1 0 0.11" gravcomp="1">
+                <joint name="pad_a" type="slide" axis="0 0 -1" range="0 0.11" armature="0.01"
                   damping="5"/>
                 <inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>
                 <geom name="pad_a" class="pad"/>
               </body>
-              <body name="pad_b" pos="-0.1 0 -0.03" gravcomp="1">
-                <joint name="pad_b" type="slide" axis="0 0 1" range="0 0.03" armature="0.01"
+              <body name="pad_b" pos="-0.1 0 -0.11" gravcomp="1">
+                <joint name="pad_b" type="slide" axis="0 0 1" range="0 0.11" armature="0.01"
                   damping="5"/>
                 <inertial pos="0 0 0" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>
                 <geom name="pad_b" class="pad"/>
@@ -121,9 +121,9 @@
     <!-- Pinch: position servos whose force is capped (forcerange): closed on an item, each pad
          presses with at most PAD_FORCE = 15 N (a light pinch: adults' lateral pinch strength is
          70-110 N, V. Mathiowetz et al., Arch Phys Med Rehabil 66:69-74, 1985). -->
-    <position name="pad_a" joint="pad_a" kp="600" dampratio="1" ctrlrange="0 0.03"
+    <position name="pad_a" joint="pad_a" kp="600" dampratio="1" ctrlrange="0 0.11"
       forcerange="-15 15"/>
-    <position name="pad_b" joint="pad_b" kp="600" dampratio="1" ctrlrange="0 0.03"
+    <position name="pad_b" joint="pad_b" kp="600" dampratio="1" ctrlrange="0 0.11"
       forcerange="-15 15"/>
   </actuator>
 </mujoco>

@@ -663,11 +663,11 @@ class WorkerFigure:
 
 
 # ---- the worker's hands -------------------------------------------------------------------------
-PAD_OPEN, PAD_SHUT = 0.0, 0.03
-"""Her pad servo targets (m of travel): wide open, and closed past any item (the force cap
-pinches). Before a pinch she opens them only 7 mm wider than the item (`_aperture`), so they
-fit between items standing side by side."""
-_PAD_REACH, _PAD_HALF = 0.03, 0.003  # m: pad travel (from wide open), pad half thickness
+PAD_OPEN, PAD_SHUT = 0.07, 0.11
+"""Her pad servo targets (m of travel from her widest span, 22 cm): relaxed (4 cm apart), and
+closed past any item (the force cap pinches). Before a pinch she opens them only 7 mm wider
+than the item (`_aperture`), so they fit beside items standing next to it."""
+_PAD_REACH, _PAD_HALF = 0.11, 0.003  # m: pad travel (from wide open), pad half thickness
 HAND_SPEED = 2.0
 """Top speed (rad/s) of her fastest arm joint on a reach (all joints arrive together)."""
 STEP_IN = 0.2
@@ -676,6 +676,8 @@ OFFER_POINT = (-0.11, -0.15, 0.97)
 """Where she holds completed work out for the robot: the item's centre, desk frame (m) with z
 above the floor (where her open palm used to present it)."""
 _DOWN = (0.0, 0.0, -1.0)
+_REACH_GUESS = {"waist": 0.6, "shoulder_in": 0.0, "shoulder": 0.3, "elbow": 0.0, "wrist": -1.0,
+                "twist": 0.0}  # a first guess of a reach forward and down
 _ALONG_X, _ALONG_Y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
 
 _TOP_GRIP = 0.022  # m below an item's top: her pads (4 cm tall) pinch its top edge
@@ -809,9 +811,17 @@ class WorkerHands:
 
     def _goal(self, point: np.ndarray, pinch: tuple[float, float, float],
               seed: dict[str, float]) -> dict[str, float]:
-        q, _ = self.world.worker_arm_ik(point, _DOWN, pinch, self._posture(), seed=seed,
-                                        frame=self.frame)
-        return q
+        """Her arm's joints for `point`; from the last solution, else from fresh guesses."""
+        best: tuple[dict[str, float], float] | None = None
+        for guess in (seed, _REACH_GUESS, {}):
+            q, err = self.world.worker_arm_ik(point, _DOWN, pinch, self._posture(), seed=guess,
+                                              frame=self.frame)
+            if best is None or err < best[1]:
+                best = (q, err)
+            if err < 0.005:
+                break
+        assert best is not None
+        return best[0]
 
     def _move(self, point: Any, pinch: tuple[float, float, float], pads: float,
               speed: float = HAND_SPEED) -> Any:
@@ -837,11 +847,11 @@ class WorkerHands:
             prev = {**prev, **goal}
         yield from self._settle(pads)
 
-    def _settle(self, pads: float, seconds: float = 1.0) -> Any:
-        """Holds the targets until her arm joints are within 0.01 rad of them (or `seconds`)."""
+    def _settle(self, pads: float, seconds: float = 1.5) -> Any:
+        """Holds the targets until her arm joints are within 4 mrad of them (or `seconds`)."""
         for _ in range(max(1, round(seconds / 0.1))):
             q = self.world.worker_joint_positions()
-            if all(abs(q[j] - self._targets.get(j, q[j])) < 0.01 for j in ARM_JOINTS):
+            if all(abs(q[j] - self._targets.get(j, q[j])) < 0.004 for j in ARM_JOINTS):
                 return
             yield lambda dt: {**self._targets, "pad_a": pads, "pad_b": pads}
 
@@ -860,18 +870,17 @@ class WorkerHands:
             yield lambda dt: {**self._targets, "pad_a": pads, "pad_b": pads}
 
     def _top(self, item: str) -> float:
-        return float(self.world.item_position(item)[2] + self.world._half_height(item))
+        return float(self.world.item_top(item)[2])
 
     def _pinch_axis(self, item: str) -> tuple[float, float, float]:
         """The item's thinnest horizontal axis (world), along which she pinches it."""
         ax = self.world.item_thin_axis(item)
         return (float(ax[0]), float(ax[1]), 0.0)
 
-    def _aperture(self, item: str) -> float:
-        """Pad travel that leaves 7 mm between each pad and the item's thin faces."""
-        w = self.world
-        g = min(w.index.item_geoms[item])
-        half = float(min(w.model.geom_size[g][:2]))
+    def _aperture(self, item: str, pinch: tuple[float, float, float]) -> float:
+        """Pad travel that leaves 7 mm between each pad and the item's faces across `pinch`."""
+        ext = self.world.item_extent(item)
+        half = float(abs(pinch[0]) * ext[0] + abs(pinch[1]) * ext[1])
         return max(0.0, _PAD_REACH - (half + 0.007 + _PAD_HALF))
 
     def _grasp(self, item: str, pinch: tuple[float, float, float], dy: float = 0.0,
@@ -879,12 +888,11 @@ class WorkerHands:
         """Above `item` (`dy` m along y from its middle), down to its top edge, pads closing
         until both touch it (or 1.5 s)."""
         w = self.world
-        p = w.item_position(item)
-        top = self._top(item)
-        ready = self._aperture(item)
-        yield from self._move((p[0], p[1] + dy, top + 0.05), pinch, ready)
-        p = w.item_position(item)
-        yield from self._move((p[0], p[1] + dy, top - _TOP_GRIP), pinch, ready, speed=slow)
+        p = w.item_top(item)  # she aims at its top edge (it may lean in the satchel)
+        ready = self._aperture(item, pinch)
+        yield from self._move((p[0], p[1] + dy, p[2] + 0.05), pinch, ready, speed=0.6)
+        p = w.item_top(item)
+        yield from self._move((p[0], p[1] + dy, p[2] - _TOP_GRIP), pinch, ready, speed=slow)
         for _ in range(15):
             yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
             if w.worker_holds(item):
@@ -906,9 +914,10 @@ class WorkerHands:
         yield from self._move((slot[0], slot[1], slot[2] + height - hang + 0.004), pinch,
                               PAD_SHUT, speed=0.4)
         yield from self._hold(0.3, PAD_SHUT)
-        yield from self._hold(0.5, PAD_OPEN)
+        wide = min(PAD_OPEN, self._aperture(item, pinch))  # open past the item's faces
+        yield from self._hold(0.5, wide)
         g = self.world.worker_grip_position()
-        yield from self._move((g[0], g[1], g[2] + 0.1), pinch, PAD_OPEN)
+        yield from self._move((g[0], g[1], g[2] + 0.1), pinch, wide)
         if self.world.item_place(item) == "desk" and item not in self.desk_order:
             self.desk_order.append(item)
 
@@ -933,20 +942,23 @@ class WorkerHands:
         """Takes `item` out of the satchel and lays it on her desk.
 
         Her hand goes over the desk's front edge, down in front of it (below the robot's head,
-        which overhangs the satchel), and pinches the item's top edge 5 cm to her side of its
-        middle (her forearm stays clear of the robot's head); lifted clear of the satchel's
-        walls and the desk, it is laid on a free slot of her desk.
+        which overhangs the satchel), and pinches the item's top corners across its width
+        (items stand close side by side in the satchel: her pads fit beside its narrow ends,
+        not between two items); lifted clear of the satchel's walls and the desk, it is laid
+        on a free slot of her desk.
         """
         w = self.world
-        pinch = self._pinch_axis(item)
+        thin = self._pinch_axis(item)
+        pinch = (-thin[1], thin[0], 0.0)  # across its width: items stand close in the satchel
         p = w.item_position(item)
-        y = float(p[1]) - 0.05
+        y = float(p[1])
         edge = self.desk[0] - 0.3
         yield from self._stand()
         yield from self._move((edge + 0.05, y, 1.0), pinch, PAD_OPEN)
-        yield from self._move((edge - 0.02, y, 0.98), pinch, self._aperture(item))
-        yield from self._move((edge - 0.02, y, 0.55), pinch, self._aperture(item), speed=0.8)
-        yield from self._grasp(item, pinch, dy=-0.05)
+        yield from self._move((edge - 0.02, y, 0.98), pinch, self._aperture(item, pinch))
+        yield from self._move((edge - 0.02, y, 0.55), pinch, self._aperture(item, pinch),
+                              speed=0.8)
+        yield from self._grasp(item, pinch)
         if not w.worker_holds(item):
             self.emit("worker", f"she missed {item} in the satchel", "warn")
             yield from self._hold(0.3, PAD_OPEN)
@@ -989,9 +1001,10 @@ class WorkerHands:
                 return
             yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
         self.emit("worker", f"she lets go of {item}: the robot holds it", "info")
-        yield from self._hold(0.6, PAD_OPEN)
+        wide = min(PAD_OPEN, self._aperture(item, _ALONG_Y))
+        yield from self._hold(0.6, wide)
         g = w.worker_grip_position()
-        yield from self._move((g[0] + 0.05, g[1], g[2] + 0.1), _ALONG_Y, PAD_OPEN)
+        yield from self._move((g[0] + 0.05, g[1], g[2] + 0.1), _ALONG_Y, wide)
         yield from self._rest()
 
     def _put_down(self, item: str) -> Any:

@@ -214,6 +214,15 @@ class ItemsMixin:
         n = float(np.linalg.norm(ax))
         return ax / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
 
+    def item_top(self, name: str) -> np.ndarray:
+        """The centre (m) of the item's upper face, as it stands (tilted or not)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        g = min(self._item_geoms(name))
+        rot = self.data.geom_xmat[g].reshape(3, 3)
+        k = int(np.argmax(np.abs(rot[2])))
+        up = rot[:, k] * (1.0 if rot[2, k] > 0 else -1.0)
+        return self.data.geom_xpos[g] + up * self.model.geom_size[g][k]
+
     def item_extent(self, name: str) -> np.ndarray:
         """The item's half extents (m) along the world axes x, y, z (of its box, as it lies)."""
         mujoco.mj_kinematics(self.model, self.data)

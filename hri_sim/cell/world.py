@@ -40,12 +40,12 @@ from hri_sim.cell.scene import CELL_ASSETS, CellIndex, build_cell  # noqa: E402,
 WORKER_SEATED = {"rise": 0.0, "hip_left": math.pi / 2, "hip_right": math.pi / 2,
                  "knee_left": -math.pi / 2, "knee_right": -math.pi / 2, "waist": 0.0,
                  "shoulder_in": 0.0, "shoulder": 0.0, "elbow": 0.0, "wrist": 0.0, "twist": 0.0,
-                 "pad_a": 0.0, "pad_b": 0.0}
+                 "pad_a": 0.07, "pad_b": 0.07}
 """The worker's joint targets seated at her desk, arm held out at the hand-over point, pads
-open."""
+relaxed (4 cm apart)."""
 WORKER_ARM = ("waist", "shoulder_in", "shoulder", "elbow", "wrist", "twist")
 """The worker's joints that place her hand (solved by `World.worker_arm_ik`)."""
-PAD_CLOSED = 0.03
+PAD_CLOSED = 0.11
 """Pad servo target (m of travel) when pinching: past any item, so the force cap decides."""
 WORKER_GRIP_RADIUS = 0.06
 """An item pinched by her pads has its nearest point within this distance (m) of her grip
@@ -342,7 +342,8 @@ class World(ItemsMixin):
         floor frame `frame` (x, y; default: where she stands now), `seed` the first guess.
 
         Returns:
-            (joint angles of `WORKER_ARM`, remaining position error in m).
+            (joint angles of `WORKER_ARM`, remaining error: position error in m plus 0.05 m
+            per radian of orientation error).
         """
         m, d = self.model, self._ik_data
         d.qpos[:] = self.data.qpos
@@ -372,8 +373,8 @@ class World(ItemsMixin):
             z_goal = want_z if zc @ want_z >= 0 else -want_z
             e_pos = goal - d.site_xpos[site]
             e_rot = 0.5 * (np.cross(rot[:, 0], want_x) + np.cross(zc, z_goal))
-            err = float(np.linalg.norm(e_pos))
-            if err < 0.002 and np.linalg.norm(e_rot) < 0.01:
+            err = float(np.linalg.norm(e_pos)) + 0.05 * float(np.linalg.norm(e_rot))
+            if err < 0.002:
                 break
             mujoco.mj_jacSite(m, d, jacp, jacr, site)
             jac = np.vstack([jacp[:, self._worker_dof], 0.15 * jacr[:, self._worker_dof]])

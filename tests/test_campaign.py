@@ -221,6 +221,11 @@ def test_physics_campaign_replays_with_hri_sim_run():
                               controller="naive")
     assert s.mode == "physics" and s.episodes == 2
     assert all(r.sim_seconds > 0 for r in results)
+    ph = s.physics
+    assert ph["teleports"] == sum(r.teleports for r in results)
+    assert 0 < ph["joint_limit_ratio"] <= 1.0 and 0 < ph["max_actuator_force_ratio"] <= 1.0
+    assert ph["first_tries"] == sum(r.dropoff_tries[0] for r in results)
+    assert "teleports:" in format_table(s) and "drop-off: P(not S)" in format_table(s)
     again = run_episode(load(RANDOMIZED), seed=results[1].seed, duration=60.0,
                         controller="naive")
     assert len(again.guarantee_violations) == results[1].guarantee_violations
@@ -283,3 +288,24 @@ def test_a_killed_local_worker_has_its_episodes_rerun_not_lost_nor_counted_twice
     assert [r.index for r in results] == [0, 1, 2, 3] and pooled.errors == ()
     assert pooled.to_dict(timing=False) == one.to_dict(timing=False)
     assert results == r_one
+
+
+def test_drop_off_tries_are_counted_from_the_trace():
+    from hri_sim.loop.campaign import _merge_physics
+    from hri_sim.loop.tasks import EpisodeResult, _dropoff_tries
+
+    trace = [{"inputs": {"tries": t, "S": ok}} for t, ok in
+             [(0, False), (1, False), (2, True), (0, True), (1, True), (1, False), (2, False)]]
+    assert _dropoff_tries(trace) == (3, 2, 2, 1)
+    base = {"mode": "physics", "controller": "synthesized", "steps": 7, "sim_seconds": 70.0,
+            "end": "completed", "guarantee_violations": 0, "assumption_violations": 0}
+    a = EpisodeResult(index=0, seed=1, teleports=2, joint_limit_ratio=0.5,
+                      max_actuator_force_ratio=0.9, dropoff_tries=(3, 2, 2, 1), **base)
+    b = EpisodeResult(index=1, seed=2, teleports=0, joint_limit_ratio=0.7,
+                      max_actuator_force_ratio=0.4, dropoff_tries=(1, 0, 0, 0), items_lost=1,
+                      **base)
+    ph = _merge_physics([a, b])
+    assert ph == {"teleports": 2, "teleports_max": 2, "joint_limit_ratio": 0.7,
+                  "max_actuator_force_ratio": 0.9, "first_tries": 4, "first_failed": 2,
+                  "retries": 2, "retries_failed": 1, "p_not_s_first": 0.5, "p_not_s_retry": 0.5,
+                  "at_most_two_tries_held": 0.5, "items_lost": 1}

@@ -130,6 +130,13 @@ class CampaignSummary:
             over the episodes (rate = held / checked spec steps).
         perception: Physics: per detector decision ``{tp, fp, tn, fn, precision, recall}``.
         robot_person_contacts: Physics: control ticks with a robot-person contact, summed.
+        physics: Physics: the robot and item flow (issue 12): ``teleports`` (summed) and
+            ``teleports_max`` (per episode; both must be 0), ``joint_limit_ratio`` and
+            ``max_actuator_force_ratio`` (max over the episodes; must be <= 1), drop-off
+            ``first_tries``/``first_failed``/``retries``/``retries_failed`` with
+            ``p_not_s_first``/``p_not_s_retry``, ``at_most_two_tries_held`` (the share of
+            failed first tries whose retry succeeded, as the spec assumes), ``items_lost``.
+            Empty in abstract mode.
     """
 
     scenario: str
@@ -167,6 +174,7 @@ class CampaignSummary:
     perception: dict[str, dict[str, Any]] = field(default_factory=dict)
     robot_person_contacts: int = 0
     first_assumption_failures: tuple[dict[str, Any], ...] = ()
+    physics: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self, timing: bool = True) -> dict[str, Any]:
         """JSON-ready dictionary; ``timing=False`` drops the machine-dependent fields."""
@@ -239,7 +247,26 @@ def summarize(results: Sequence[EpisodeResult], *, scenario: str, seed: int, wor
             r.guarantee_violations - r.guarantee_after_assumption for r in results),
         assumptions=_merge_assumptions(results),
         perception=_merge_perception(results),
-        robot_person_contacts=sum(r.robot_person_contacts for r in results))
+        robot_person_contacts=sum(r.robot_person_contacts for r in results),
+        physics={} if abstract else _merge_physics(results))
+
+
+def _merge_physics(results: Sequence[EpisodeResult]) -> dict[str, Any]:
+    t1, f1, t2, f2 = (sum(r.dropoff_tries[k] for r in results) for k in range(4))
+    limits = [r.joint_limit_ratio for r in results if r.joint_limit_ratio is not None]
+    forces = [r.max_actuator_force_ratio for r in results
+              if r.max_actuator_force_ratio is not None]
+    return {
+        "teleports": sum(r.teleports for r in results),
+        "teleports_max": max((r.teleports for r in results), default=0),
+        "joint_limit_ratio": max(limits) if limits else None,
+        "max_actuator_force_ratio": max(forces) if forces else None,
+        "first_tries": t1, "first_failed": f1, "retries": t2, "retries_failed": f2,
+        "p_not_s_first": f1 / t1 if t1 else None,
+        "p_not_s_retry": f2 / t2 if t2 else None,
+        "at_most_two_tries_held": (f1 - f2) / f1 if f1 else None,
+        "items_lost": sum(r.items_lost for r in results),
+    }
 
 
 def _merge_assumptions(results: Sequence[EpisodeResult]) -> dict[str, dict[str, Any]]:
@@ -487,6 +514,10 @@ def _rate(x: float | None) -> str:
     return "n/a" if x is None else f"{100.0 * x:.1f} %"
 
 
+def _ratio(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.3f}"
+
+
 def format_table(summary: CampaignSummary) -> str:
     """The human report: findings by formula, worst backlog, throughput."""
     s = summary
@@ -527,6 +558,16 @@ def format_table(summary: CampaignSummary) -> str:
                      f"{s.robot_person_contacts}")
         lines.append("  assumption held on (spec steps):  " + ", ".join(
             f"{k} {_rate(v['rate'])}" for k, v in s.assumptions.items()))
+    if s.physics:
+        ph = s.physics
+        lines.append(
+            f"  teleports: {ph['teleports']} (at most {ph['teleports_max']} in an episode); "
+            f"joint limit ratio {_ratio(ph['joint_limit_ratio'])}, actuator force ratio "
+            f"{_ratio(ph['max_actuator_force_ratio'])}; items lost {ph['items_lost']}")
+        lines.append(
+            f"  drop-off: P(not S) {_rate(ph['p_not_s_first'])} of {ph['first_tries']} first "
+            f"tries, {_rate(ph['p_not_s_retry'])} of {ph['retries']} retries; at most two "
+            f"tries held for {_rate(ph['at_most_two_tries_held'])} of the failed first tries")
     if s.perception:
         lines.append("  perception (precision / recall):  " + ", ".join(
             f"{k} {_rate(v['precision'])} / {_rate(v['recall'])}"

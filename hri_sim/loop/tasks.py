@@ -89,6 +89,12 @@ class EpisodeResult:
             (``EpisodeSummary.assumptions``); empty in abstract mode.
         perception: Physics: ``(proposition, tp, fp, tn, fn)`` per detector decision.
         robot_person_contacts: Physics: control ticks with a robot-person contact.
+        teleports: Physics: item pose writes after reset (must be 0).
+        joint_limit_ratio: Physics: max |joint velocity| / limit over the robot's joints.
+        max_actuator_force_ratio: Physics: max |actuator force| / force limit.
+        dropoff_tries: Physics: (first tries, first tries failed, retries, retries failed),
+            counted on the spec steps' inputs (tries = 1 or 2, S).
+        items_lost: Physics: items that ended on the floor or nowhere known.
     """
 
     index: int
@@ -112,6 +118,11 @@ class EpisodeResult:
     assumptions: tuple[tuple[str, int, int], ...] = ()
     perception: tuple[tuple[str, int, int, int, int], ...] = ()
     robot_person_contacts: int = 0
+    teleports: int = 0
+    joint_limit_ratio: float | None = None
+    max_actuator_force_ratio: float | None = None
+    dropoff_tries: tuple[int, int, int, int] = (0, 0, 0, 0)
+    items_lost: int = 0
     faults: bool | None = None
     """Abstract mode: the fault setting asked for (None: the scenario's), for replay commands."""
 
@@ -356,7 +367,26 @@ def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episod
                           for k, v in getattr(s, "assumptions", {}).items()),
         perception=tuple((k, int(v["tp"]), int(v["fp"]), int(v["tn"]), int(v["fn"]))
                          for k, v in getattr(s, "perception", {}).items()),
-        robot_person_contacts=int(getattr(s, "robot_person_contacts", 0)))
+        robot_person_contacts=int(getattr(s, "robot_person_contacts", 0)),
+        teleports=int(getattr(s, "teleports", 0)),
+        joint_limit_ratio=getattr(s, "joint_limit_ratio", None),
+        max_actuator_force_ratio=getattr(s, "max_actuator_force_ratio", None),
+        dropoff_tries=_dropoff_tries(getattr(s, "trace", ())),
+        items_lost=sum(1 for place in (getattr(s, "items", None) or {}).values()
+                       if place in ("floor", "unknown")))
+
+
+def _dropoff_tries(trace: Sequence[Mapping[str, Any]]) -> tuple[int, int, int, int]:
+    """(first tries, failed, retries, failed) from an episode's per-step trace."""
+    counts = [0, 0, 0, 0]
+    for r in trace:
+        inputs = r.get("inputs", {})
+        tries = inputs.get("tries")
+        if tries in (1, 2):
+            k = 0 if tries == 1 else 2
+            counts[k] += 1
+            counts[k + 1] += 0 if inputs.get("S") else 1
+    return (counts[0], counts[1], counts[2], counts[3])
 
 
 def run_chunk(tasks: Sequence[EpisodeTask]) -> list[EpisodeResult]:

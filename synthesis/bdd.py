@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import threading
 import types
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -66,6 +67,19 @@ _INITIAL_CACHE = 2**14
 _GRAPH_ONLY_DEPENDENCY = "networkx"
 """dd imports this at start-up (``dd._utils``) only for its ``to_nx`` graph exports."""
 
+_DEFERRED_WITH_CUDD: tuple[str, ...] = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd",
+                                        "pickle", "pprint")
+"""Modules ``dd.cudd`` imports at load time but uses only in features this package leaves
+alone; :func:`import_backend` defers their loading to their first use.
+
+``dd.cudd`` (dd 0.6) touches them only inside functions: ``_copy`` in ``BDD.copy``/``dump``/
+``load`` (JSON files, copying to another manager), ``_parser`` (with astutils and ply) in
+``BDD.add_expr``, ``autoref`` in ``copy``/``dump``, ``bdd`` (dd's pure-Python BDD, with
+inspect) in ``pick_iter``, ``pickle`` in the module-level ``dump``/``load``, ``pprint``
+nowhere. The solver calls none of these on the ``solve`` path. ``dd._abc``, ``logging``,
+``typing`` (read while ``dd.cudd`` loads) and ``dd._utils`` (``BDD()`` calls
+``_utils.total_memory``) load as usual."""
+
 
 class _DeferOptional:
     """Makes one optional dependency look absent while it is on ``sys.meta_path``.
@@ -84,8 +98,77 @@ class _DeferOptional:
         return None
 
 
+_DEFER_LOCK = threading.RLock()
+
+
+class _DeferredModule(types.ModuleType):
+    """A module whose code runs on the first look-up of an attribute it does not have yet.
+
+    The module object is the real one (in ``sys.modules`` and as its package's attribute from
+    the start); its ``__spec__``, ``__name__``, ``__file__`` ... are set as for any module, so
+    re-imports and import-lock checks (which read ``__spec__``) do not trigger loading; any
+    other attribute (``dd._copy.copy_bdd``, ``pickle.dumps``, ``from pickle import x``) runs
+    the module's code into this very object first, then the object is a plain module.
+    Unlike :class:`importlib.util.LazyLoader`, whose modules load on any attribute access
+    including ``__spec__`` (so on every re-import).
+    """
+
+    def __getattr__(self, name: str) -> Any:
+        if type(self) is not _DeferredModule:  # loaded (or loading): a genuine miss
+            raise AttributeError(f"module {self.__name__!r} has no attribute {name!r}")
+        spec = self.__spec__
+        with _DEFER_LOCK:
+            if type(self) is _DeferredModule:
+                self.__class__ = types.ModuleType
+                try:
+                    spec.loader.exec_module(self)  # type: ignore[union-attr]
+                except BaseException:
+                    self.__class__ = _DeferredModule
+                    raise
+        return getattr(self, name)
+
+
+class _DeferLoader:
+    """Loader wrapper: creates the module as the real loader would, runs its code later."""
+
+    def __init__(self, loader: Any) -> None:
+        self.loader = loader
+
+    def create_module(self, spec: Any) -> Any:
+        return self.loader.create_module(spec)
+
+    def exec_module(self, module: types.ModuleType) -> None:
+        spec = module.__spec__
+        spec.loader = module.__loader__ = self.loader  # type: ignore[union-attr]
+        module.__class__ = _DeferredModule
+
+
+class _DeferUntilUsed:
+    """Meta-path finder giving `names` (pure-Python modules) a deferred loader."""
+
+    def __init__(self, names: Iterable[str]) -> None:
+        self.names = frozenset(names)
+
+    def find_spec(self, fullname: str, path: Any, target: Any = None) -> Any:
+        if fullname not in self.names:
+            return None
+        from importlib.machinery import PathFinder, SourceFileLoader, SourcelessFileLoader
+
+        spec = PathFinder.find_spec(fullname, path)
+        if spec is None or not isinstance(spec.loader, SourceFileLoader | SourcelessFileLoader):
+            return None  # not found, or not plain Python: the usual import (or its error)
+        spec.loader = _DeferLoader(spec.loader)
+        return spec
+
+
+def deferred_modules() -> list[str]:
+    """Names of the modules :func:`import_backend` deferred that have not been used yet."""
+    return sorted(name for name in _DEFERRED_WITH_CUDD
+                  if type(sys.modules.get(name)) is _DeferredModule)
+
+
 def import_backend(name: str) -> types.ModuleType:
-    """Imports ``dd.<name>`` without letting dd pull in networkx.
+    """Imports ``dd.<name>`` without letting dd pull in networkx, deferring what it rarely uses.
 
     ``dd._utils`` (imported by every dd backend) runs ``import networkx`` inside
     ``try/except ImportError`` and only ``to_nx`` (graph export) uses it; networkx costs about
@@ -93,18 +176,28 @@ def import_backend(name: str) -> types.ModuleType:
     finder answers ``networkx`` with ImportError, so dd takes its own supported
     "networkx not installed" branch; the finder is removed right after, so other code can
     still import networkx normally. If networkx is already imported, ``sys.modules`` is
-    consulted before any finder and dd gets it as usual. dd itself is not modified.
+    consulted before any finder and dd gets it as usual.
+
+    For ``cudd``, the modules of :data:`_DEFERRED_WITH_CUDD` not yet imported are, while
+    ``dd.cudd`` loads, imported as deferred modules (:class:`_DeferredModule`): present in
+    ``sys.modules`` at once, their code run on their first use, whoever uses them (dd's own
+    ``add_expr``, ``dump``, ``copy``, or any later ``import pickle``). That saves about 25 ms
+    of start-up (astutils and ply, json, shelve, subprocess' friends, inspect, pickle).
+    dd itself is not modified; the finders are on ``sys.meta_path`` only during the import.
     """
     qualified = f"dd.{name}"
     module = sys.modules.get(qualified)
     if module is not None:
         return module
-    finder = _DeferOptional(_GRAPH_ONLY_DEPENDENCY)
-    sys.meta_path.insert(0, finder)
+    finders: list[Any] = [_DeferOptional(_GRAPH_ONLY_DEPENDENCY)]
+    if name == "cudd":
+        finders.append(_DeferUntilUsed(_DEFERRED_WITH_CUDD))
+    sys.meta_path[:0] = finders
     try:
         return importlib.import_module(qualified)
     finally:
-        sys.meta_path.remove(finder)
+        for finder in finders:
+            sys.meta_path.remove(finder)
 
 
 def make_manager(backend: str | None = None, *, reorder: bool | str = True) -> BDDManager:

@@ -32,6 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Runs the checks and prints the warnings; returns the exit code."""
     from synthesis.cmd_strategy import EXIT_INPUT_ERROR, EXIT_OK, InputError, load_spec
+    from synthesis.errors import at_file
     from synthesis.spec import SpecError
     from synthesis.wellformed import check_spec
 
@@ -40,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             report = check_spec(spec, blame=not args.no_blame)
         except SpecError as e:
-            raise InputError(f"{args.spec}:0: {e}") from None
+            raise InputError(at_file(args.spec, e)) from None
     except InputError as e:
         print(e, file=sys.stderr)
         return EXIT_INPUT_ERROR

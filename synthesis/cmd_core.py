@@ -47,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
         load_spec,
     )
     from synthesis.core import assumption_core, unrealizable_core
+    from synthesis.errors import at_file
     from synthesis.spec import SpecError
 
     try:
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             result = find(spec, robotics=args.robotics)
         except SpecError as e:
-            raise InputError(f"{args.spec}:0: {e}") from None
+            raise InputError(at_file(args.spec, e)) from None
     except InputError as e:
         print(e, file=sys.stderr)
         return EXIT_INPUT_ERROR

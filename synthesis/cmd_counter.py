@@ -32,6 +32,7 @@ def run(args: argparse.Namespace) -> int:
     """Computes the counterstrategy and prints the play; returns the exit code."""
     from synthesis.cmd_strategy import EXIT_INPUT_ERROR, EXIT_UNREALIZABLE, InputError, load_spec
     from synthesis.counter import counterstrategy, play_json
+    from synthesis.errors import at_file
     from synthesis.spec import SpecError
 
     try:
@@ -39,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             cs = counterstrategy(spec, robotics=args.robotics)
         except SpecError as e:
-            raise InputError(f"{args.spec}:0: {e}") from None
+            raise InputError(at_file(args.spec, e)) from None
     except InputError as e:
         print(e, file=sys.stderr)
         return EXIT_INPUT_ERROR

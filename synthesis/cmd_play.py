@@ -34,6 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Runs the session; returns the exit code."""
     from synthesis.cmd_strategy import EXIT_INPUT_ERROR, EXIT_UNREALIZABLE, InputError, load_spec
+    from synthesis.errors import at_file
     from synthesis.fixpoint import realizable, solve
     from synthesis.game import compile_spec
     from synthesis.play import PlayError, play
@@ -44,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             verdict = realizable(solve(compile_spec(spec)), robotics=args.robotics)
         except SpecError as e:
-            raise InputError(f"{args.spec}:0: {e}") from None
+            raise InputError(at_file(args.spec, e)) from None
         script = None
         if args.script is not None:
             try:

@@ -5,9 +5,9 @@ Usage: ``python -m synthesis solve [--robotics] [--json] [--reorder POLICY] SPEC
 Each spec is parsed, encoded and solved in a fresh BDD manager. Without ``--json`` one readable
 line per spec; with ``--json`` one JSON object per line (``file``, ``realizable``, ``seconds`` =
 wall time from reading the file to the verdict, and BDD statistics). An input error prints
-``PATH:LINE[:COL]: message`` on stderr (and, with ``--json``, ``{"file", "error"}`` on stdout)
-and the next spec is processed. Exit code: 0 all realizable, 3 some unrealizable, 2 any input
-error.
+``PATH:LINE[:COL]: message`` (``PATH: message`` for a spec error no line applies to) on stderr
+(and, with ``--json``, ``{"file", "error"}`` on stdout) and the next spec is processed. Exit
+code: 0 all realizable, 3 some unrealizable, 2 any input error.
 """
 
 from __future__ import annotations
@@ -110,10 +110,12 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True)
 
 
 def format_error(path: str, error: BaseException) -> str:
-    """``PATH:LINE[:COL]: message`` for an input error (line 0 when no line applies)."""
-    text = str(error)
+    """``PATH:LINE[:COL]: message`` for an input error; ``PATH: message`` when no line applies
+    to a spec error (:func:`synthesis.errors.at_file`); line 0 for an unreadable file."""
+    from synthesis.errors import at_file
+
     if isinstance(error, OSError):
-        reason = error.strerror or text
+        reason = error.strerror or str(error)
         return f"{path}:0: cannot read file: {reason}"
     if isinstance(error, UnicodeDecodeError):
         return f"{path}:0: not a text file ({error.reason} at byte {error.start})"
@@ -121,15 +123,7 @@ def format_error(path: str, error: BaseException) -> str:
         return f"{path}:0: formula nested too deeply"
     if isinstance(error, MemoryError):
         return f"{path}: out of memory while solving"
-    if text.startswith(f"{path}:") or _has_location(text):
-        return text
-    return f"{path}:0: {text}"
-
-
-def _has_location(text: str) -> bool:
-    head = text.split(" ", 1)[0]
-    parts = head.rstrip(":").split(":")
-    return len(parts) >= 2 and parts[1].isdigit()
+    return at_file(path, error)
 
 
 def _input_errors() -> tuple[type[BaseException], ...]:
@@ -168,7 +162,7 @@ def _emit(obj: dict[str, Any]) -> None:
 
 def _warn_vacuous(path: str) -> None:
     """One line on stderr when no play satisfies the assumptions (``gr1-synth check``)."""
-    from synthesis.wellformed import vacuity_warning
+    from synthesis.vacuity import vacuity_warning  # not wellformed: its other checks are heavier
 
     warning = vacuity_warning(path)
     if warning is not None:

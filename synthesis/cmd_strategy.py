@@ -108,6 +108,7 @@ def _stream(machine_walk: Any, fmt: str, out: str) -> tuple[int, int, int]:
 
 def run(args: argparse.Namespace) -> int:
     """Synthesizes and exports; returns the exit code."""
+    from synthesis.errors import at_file
     from synthesis.spec import SpecError
     from synthesis.strategy import Unrealizable, explicit, synthesize, walk
 
@@ -118,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             controller = synthesize(spec, robotics=args.robotics, preferences=prefs)
         except SpecError as e:
-            raise InputError(f"{args.spec}:0: {e}") from None
+            raise InputError(at_file(args.spec, e)) from None
         if args.format == "dot":
             machine = explicit(controller, all_initial=args.initial == "all")
             try:

@@ -5,7 +5,8 @@ module existed (a :class:`SpecError` is still a ``ValueError``), so code that ca
 bases keeps working. The classes are also importable from the modules that raise them
 (``synthesis.parser.SpecSyntaxError``, ``synthesis.strategy.Unrealizable``, ...).
 
-This module imports nothing from the package, so importing it is cheap.
+This module imports nothing from the package, so importing it is cheap. :func:`at_file` (not in
+``__all__``, which lists the exceptions only) formats an error's message with its file.
 """
 
 from __future__ import annotations
@@ -95,3 +96,23 @@ class StrategyFormatError(SynthesisError, ValueError):
 
 class InputError(SynthesisError):
     """Bad command-line input, already formatted as ``PATH:LINE[:COL]: message``."""
+
+
+def at_file(path: str, error: BaseException | str) -> str:
+    """The message of an input error with its file: ``PATH: message``.
+
+    For errors found after parsing (a :class:`SpecError` of the whole spec: no line applies,
+    so none is printed, not a line 0). A message that already names its location
+    (``PATH:...`` or ``FILE:LINE[:COL]: ...``, e.g. a :class:`SpecSyntaxError` or a
+    SpecError naming a clause's line) is returned unchanged.
+    """
+    text = str(error)
+    if text.startswith(f"{path}:") or _has_location(text):
+        return text
+    return f"{path}: {text}"
+
+
+def _has_location(text: str) -> bool:
+    head = text.split(" ", 1)[0]
+    parts = head.rstrip(":").split(":")
+    return len(parts) >= 2 and parts[1].isdigit()

@@ -58,6 +58,8 @@ from synthesis.core import ENV_SECTIONS, SYS_SECTIONS, CoreLine, LineOracle, ddm
 from synthesis.encoding import BDD
 from synthesis.game import Game
 from synthesis.spec import SLUGS_HEADER, Spec
+from synthesis.vacuity import env_satisfiable as _env_satisfiable
+from synthesis.vacuity import fair_states, vacuity_warning
 
 __all__ = [
     "CheckReport",
@@ -128,42 +130,6 @@ class CheckReport:
 # --------------------------------------------------------------------------- fixpoints
 
 
-def fair_states(game: Game, step: BDD, fairness: Sequence[BDD]) -> BDD:
-    """States with an infinite `step` path meeting each fairness set infinitely often.
-
-    Args:
-        game: The game (for its manager and bit names).
-        step: A transition predicate (unprimed and primed bits).
-        fairness: Transition predicates; none means plain existence of an infinite path.
-
-    Returns:
-        ``nu Z. AND_i mu Y. EX((F_i & Z') | Y')`` over unprimed bits.
-    """
-    bdd, kit = game.bdd, game.encoding.kit
-    primed = (*game.input_bits_primed, *game.output_bits_primed)
-
-    def ex(target: BDD) -> BDD:
-        return kit.and_exists(step, target, primed)
-
-    targets = tuple(fairness) or (bdd.true,)
-    z = bdd.true
-    while True:
-        new = z
-        zp = game.prime(z)
-        for f in targets:
-            reach = f & zp
-            y = bdd.false
-            while True:
-                y_new = ex(reach | game.prime(y))
-                if y_new == y:
-                    break
-                y = y_new
-            new &= y
-        if new == z:
-            return z
-        z = new
-
-
 def env_winning_region(game: Game) -> BDD:
     """W of check 3: where the environment can keep its assumptions against every system move."""
     bdd, kit = game.bdd, game.encoding.kit
@@ -191,14 +157,6 @@ def env_winning_region(game: Game) -> BDD:
 
 
 # --------------------------------------------------------------------------- the checks
-
-
-def _env_satisfiable(game: Game) -> bool:
-    free_outputs = game.encoding.legal(game.spec.sys_vars, primed=True)
-    step = game.env_trans & free_outputs
-    fair = fair_states(game, step, game.env_prog)
-    init = game.env_init & game.encoding.legal(game.spec.sys_vars)
-    return (init & fair) != game.bdd.false
 
 
 def _sys_satisfiable(game: Game, with_assumptions: bool) -> bool:
@@ -286,24 +244,3 @@ def _listing(lines: Sequence[CoreLine], how: str = "") -> str:
     head = f"; {how} these lines of the environment" if how else \
         "; a minimal set of lines responsible"
     return f"{head}: " + "; ".join(c.describe() for c in lines)
-
-
-def vacuity_warning(path: str) -> str | None:
-    """The one-line warning ``gr1-synth solve`` prints when the spec's assumptions are vacuous.
-
-    Only the environment's lines are compiled (the check does not depend on the system's).
-    Input errors return None: ``solve`` has reported them already.
-    """
-    from synthesis.game import compile_spec
-    from synthesis.parser import SpecSyntaxError, parse_file
-    from synthesis.spec import SpecError
-
-    try:
-        spec = parse_file(path)
-        env_only = spec.replace(sys_init=(), sys_safety=(), sys_prog=())
-        if _env_satisfiable(compile_spec(env_only, reorder=False)):
-            return None
-    except (SpecSyntaxError, SpecError, OSError, UnicodeDecodeError, RecursionError):
-        return None
-    return (f"{path}: warning: vacuous: no infinite play satisfies ENV_INIT, ENV_TRANS and every "
-            f"ENV_LIVENESS line (see `gr1-synth check {path}`)")

@@ -144,3 +144,45 @@ def test_input_error_outranks_unrealizable(tmp_path: Path, capsys) -> None:
     assert main(["solve", no, bad]) == 2
     out = capsys.readouterr().out
     assert out.startswith(f"{no}: UNREALIZABLE")
+
+
+# A spec error found after parsing names no line: `PATH: message`, never `PATH:0: message`.
+_CLASH = ("variables x:0...3 and x@1 would share the bit 'x@1' (Slugs' bit names); rename one")
+
+
+def _clash(*args: object, **kwargs: object) -> object:
+    from synthesis.spec import SpecError
+
+    raise SpecError(_CLASH)
+
+
+@pytest.mark.parametrize("command", ["solve", "check", "strategy", "core", "counter"])
+def test_spec_error_after_parsing_names_the_file_without_line(
+        tmp_path: Path, capsys, monkeypatch, command: str) -> None:
+    import synthesis.core
+    import synthesis.counter
+    import synthesis.game
+    import synthesis.strategy
+    import synthesis.wellformed
+
+    monkeypatch.setattr(synthesis.game, "compile_spec", _clash)  # solve
+    monkeypatch.setattr(synthesis.wellformed, "check_spec", _clash)
+    monkeypatch.setattr(synthesis.strategy, "synthesize", _clash)
+    monkeypatch.setattr(synthesis.core, "unrealizable_core", _clash)
+    monkeypatch.setattr(synthesis.counter, "counterstrategy", _clash)
+    spec = _write(tmp_path, "ok.structuredslugs", REALIZABLE)
+    assert main([command, spec]) == 2
+    err = capsys.readouterr().err
+    assert err == f"{spec}: {_CLASH}\n"
+
+
+def test_format_error_keeps_locations() -> None:
+    from synthesis.cmd_solve import format_error
+    from synthesis.parser import SpecSyntaxError
+    from synthesis.spec import SpecError
+
+    assert format_error("f.txt", SpecError("empty")) == "f.txt: empty"
+    assert format_error("f.txt", SpecSyntaxError("f.txt", 3, 2, "bad")) == "f.txt:3:2: bad"
+    assert format_error("f.txt", SpecError("g.txt:7: bad")) == "g.txt:7: bad"
+    assert format_error("f.txt", FileNotFoundError(2, "No such file")) == \
+        "f.txt:0: cannot read file: No such file"

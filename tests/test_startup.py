@@ -69,3 +69,116 @@ def test_networkx_imported_first_is_used_by_dd() -> None:
     )
     done = _python(code)
     assert done.returncode == 0, done.stderr
+
+
+# Modules the `solve` path must not load: their features are unused there (import-graph check;
+# start-up time itself is measured by scripts/bench_startup.py).
+NOT_ON_SOLVE_PATH = (
+    "networkx",
+    "astutils", "ply",  # dd._parser: dd's string expressions (BDD.add_expr)
+    "shelve", "json",  # dd._copy (json only with --json)
+    "synthesis.wellformed", "synthesis.core",  # `gr1-synth check` / `core`; solve: vacuity only
+)
+
+
+def _solve_code(spec: Path, *, via: str = "synthesis.cli") -> str:
+    return (
+        "import sys\n"
+        f"from {via} import main\n"
+        f"rc = main(['solve', {str(spec)!r}])\n"
+        "assert rc == 0, rc\n"
+        "from synthesis.bdd import deferred_modules\n"
+        f"loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules]\n"
+        "assert not loaded, loaded\n"
+        "assert deferred_modules() == ['dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', "
+        "'pickle', 'pprint'], deferred_modules()\n"
+        "assert 'dd.cudd' in sys.modules\n"
+    )
+
+
+def test_solve_path_imports_only_what_it_needs(tmp_path: Path) -> None:
+    spec = tmp_path / "tiny.structuredslugs"
+    spec.write_text(TINY)
+    done = _python(_solve_code(spec))
+    assert done.returncode == 0, done.stderr
+    assert "realizable" in done.stdout
+
+
+def test_python_m_synthesis_solve_imports_only_what_it_needs(tmp_path: Path) -> None:
+    """The same through ``python -m synthesis`` (runpy) and with a vacuous spec (the warning)."""
+    spec = tmp_path / "vacuous.structuredslugs"
+    spec.write_text(TINY + "\n[ENV_INIT]\nx & !x\n")
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "import atexit, runpy, sys\n"
+        "def check():\n"
+        "    from synthesis.bdd import deferred_modules\n"
+        f"    loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules]\n"
+        "    print('LOADED', loaded, 'DEFERRED', deferred_modules(), file=sys.stderr)\n"
+        "atexit.register(check)\n"
+        f"sys.argv = ['synthesis', 'solve', {str(spec)!r}]\n"
+        "runpy.run_module('synthesis', run_name='__main__', alter_sys=True)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    done = subprocess.run([sys.executable, str(probe)], capture_output=True, text=True, env=env,
+                          timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "warning: vacuous" in done.stderr
+    assert "LOADED [] DEFERRED ['dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', 'pickle', " \
+           "'pprint']" in done.stderr, done.stderr
+
+
+def test_dd_features_work_after_deferred_import(tmp_path: Path) -> None:
+    """Everything dd.cudd defers to dd._copy, dd._parser, dd.autoref, dd.bdd, pickle still works."""
+    code = (
+        "import sys, types\n"
+        "from synthesis.bdd import deferred_modules, import_backend, make_manager\n"
+        "cudd = import_backend('cudd')\n"
+        "assert 'dd._parser' in deferred_modules()\n"
+        "m = make_manager()\n"
+        "m.declare('x', 'y')\n"
+        "u = m.add_expr(r'x /\\ ~ y')\n"  # dd._parser, astutils, ply
+        "assert u == m.var('x') & ~m.var('y')\n"
+        "assert m.to_expr(u)\n"
+        "assert list(m.pick_iter(u)) == [{'x': True, 'y': False}]\n"  # dd.bdd
+        f"path = {str(tmp_path / 'u.json')!r}\n"
+        "m.dump(path, [u])\n"  # dd._copy (json)
+        "assert m.load(path) == [u]\n"
+        "import dd.autoref\n"
+        "other = dd.autoref.BDD()\n"
+        "other.declare('x', 'y')\n"
+        "v = m.copy(u, other)\n"  # dd._copy, dd.autoref
+        "assert v == other.add_expr(r'x /\\ ~ y')\n"
+        "import pickle, pprint\n"
+        "assert pickle.loads(pickle.dumps({'a': (1, 2)})) == {'a': (1, 2)}\n"
+        "from pickle import HIGHEST_PROTOCOL\n"
+        "assert pprint.pformat([1]) == '[1]'\n"
+        "assert deferred_modules() == [], deferred_modules()\n"
+        "for name in ('dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', 'pickle', 'pprint'):\n"
+        "    mod = sys.modules[name]\n"
+        "    assert type(mod) is types.ModuleType, name\n"
+        "    assert type(mod.__loader__).__name__ == 'SourceFileLoader', name\n"
+        "    package, _, leaf = name.rpartition('.')\n"
+        "    assert not package or getattr(sys.modules[package], leaf) is mod, name\n"
+        "assert not any(type(f).__module__ == 'synthesis.bdd' for f in sys.meta_path)\n"
+        "try:\n"
+        "    sys.modules['dd._copy'].no_such_name\n"
+        "except AttributeError:\n"
+        "    pass\n"
+        "else:\n"
+        "    raise AssertionError('missing attribute found')\n"
+    )
+    done = _python(code)
+    assert done.returncode == 0, done.stderr
+
+
+def test_modules_imported_before_dd_are_not_deferred() -> None:
+    code = (
+        "import pickle\n"
+        "from synthesis.bdd import deferred_modules, import_backend\n"
+        "import_backend('cudd')\n"
+        "assert 'pickle' not in deferred_modules(), deferred_modules()\n"
+        "import dd.cudd\n"
+        "assert dd.cudd.pickle is pickle\n"
+    )
+    done = _python(code)
+    assert done.returncode == 0, done.stderr

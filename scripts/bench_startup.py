@@ -87,9 +87,14 @@ def write_console_script(workdir: Path) -> Path | None:
 
 
 def cpu_of(cmd: Sequence[str], env: dict[str, str]) -> tuple[float, int, str, str]:
-    """Runs `cmd` to completion; returns (user + system CPU s of the child, code, out, err)."""
+    """Runs `cmd` to completion; returns (user + system CPU s of the child, code, out, err).
+
+    The child runs in this checkout's root: ``python -m`` puts the working directory first on
+    ``sys.path``, so another checkout there would shadow this one.
+    """
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    done = subprocess.run(list(cmd), env=env, capture_output=True, text=True, check=False)
+    done = subprocess.run(list(cmd), env=env, cwd=ROOT, capture_output=True, text=True,
+                          check=False)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return cpu, done.returncode, done.stdout, done.stderr

@@ -14,8 +14,9 @@ import sys
 import threading
 import types
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any, Protocol
+
+from synthesis.record import Record
 
 __all__ = [
     "REORDER_POLICIES",
@@ -68,17 +69,18 @@ _GRAPH_ONLY_DEPENDENCY = "networkx"
 """dd imports this at start-up (``dd._utils``) only for its ``to_nx`` graph exports."""
 
 _DEFERRED_WITH_CUDD: tuple[str, ...] = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd",
-                                        "pickle", "pprint")
-"""Modules ``dd.cudd`` imports at load time but uses only in features this package leaves
-alone; :func:`import_backend` defers their loading to their first use.
+                                        "pickle", "pprint", "shlex", "subprocess", "textwrap")
+"""Modules ``dd.cudd`` and ``dd._utils`` import at load time but use only in features this
+package leaves alone; :func:`import_backend` defers their loading to their first use.
 
-``dd.cudd`` (dd 0.6) touches them only inside functions: ``_copy`` in ``BDD.copy``/``dump``/
-``load`` (JSON files, copying to another manager), ``_parser`` (with astutils and ply) in
+In dd 0.6 they are touched only inside functions: ``_copy`` in ``BDD.copy``/``dump``/``load``
+(JSON files, copying to another manager), ``_parser`` (with astutils and ply) in
 ``BDD.add_expr``, ``autoref`` in ``copy``/``dump``, ``bdd`` (dd's pure-Python BDD, with
 inspect) in ``pick_iter``, ``pickle`` in the module-level ``dump``/``load``, ``pprint``
-nowhere. The solver calls none of these on the ``solve`` path. ``dd._abc``, ``logging``,
-``typing`` (read while ``dd.cudd`` loads) and ``dd._utils`` (``BDD()`` calls
-``_utils.total_memory``) load as usual."""
+nowhere, ``textwrap`` in error messages, ``subprocess``/``shlex`` in ``_utils``' DOT rendering.
+The solver calls none of these on the ``solve`` path. ``dd._abc``, ``logging``, ``typing``
+(read while ``dd.cudd`` loads) and ``dd._utils`` (``BDD()`` calls ``_utils.total_memory``)
+load as usual."""
 
 
 class _DeferOptional:
@@ -110,22 +112,31 @@ class _DeferredModule(types.ModuleType):
     other attribute (``dd._copy.copy_bdd``, ``pickle.dumps``, ``from pickle import x``) runs
     the module's code into this very object first, then the object is a plain module.
     Unlike :class:`importlib.util.LazyLoader`, whose modules load on any attribute access
-    including ``__spec__`` (so on every re-import).
+    including ``__spec__`` (so on every re-import). ``dir()`` loads it too; only ``__doc__``
+    reads None until then.
     """
+
+    def __dir__(self) -> list[str]:
+        _load_deferred(self)
+        return dir(self)
 
     def __getattr__(self, name: str) -> Any:
         if type(self) is not _DeferredModule:  # loaded (or loading): a genuine miss
             raise AttributeError(f"module {self.__name__!r} has no attribute {name!r}")
-        spec = self.__spec__
-        with _DEFER_LOCK:
-            if type(self) is _DeferredModule:
-                self.__class__ = types.ModuleType
-                try:
-                    spec.loader.exec_module(self)  # type: ignore[union-attr]
-                except BaseException:
-                    self.__class__ = _DeferredModule
-                    raise
+        _load_deferred(self)
         return getattr(self, name)
+
+
+def _load_deferred(module: types.ModuleType) -> None:
+    """Runs a deferred module's code into it (once; it is a plain module from then on)."""
+    with _DEFER_LOCK:
+        if type(module) is _DeferredModule:
+            module.__class__ = types.ModuleType
+            try:
+                module.__spec__.loader.exec_module(module)  # type: ignore[union-attr]
+            except BaseException:
+                module.__class__ = _DeferredModule
+                raise
 
 
 class _DeferLoader:
@@ -331,8 +342,7 @@ def backend_of(manager: BDDManager) -> str:
     return "cudd" if module == "dd.cudd" else "autoref"
 
 
-@dataclass(frozen=True)
-class Kit:
+class Kit(Record, frozen=True):
     """Backend-bound primitives.
 
     Attributes:

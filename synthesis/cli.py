@@ -52,6 +52,36 @@ def version() -> str:
         return "unknown (not installed)"
 
 
+def _terminal_columns() -> int:
+    """``shutil.get_terminal_size().columns``, without importing shutil (and its archivers).
+
+    The same rule: ``$COLUMNS`` when a positive integer, else the width of the terminal on
+    ``sys.__stdout__``, else 80.
+    """
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns > 0:
+        return columns
+    try:
+        size = os.get_terminal_size(sys.__stdout__.fileno())  # type: ignore[union-attr]
+    except (AttributeError, ValueError, OSError):
+        return 80
+    return size.columns or 80
+
+
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, told the width: its own look-up imports shutil, and argparse makes
+    a formatter for every ``add_argument`` (to check metavars), help or not."""
+
+    def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24,
+                 width: int | None = None) -> None:
+        if width is None:
+            width = _terminal_columns() - 2  # as HelpFormatter computes it
+        super().__init__(prog, indent_increment, max_help_position, width)
+
+
 class _VersionAction(argparse.Action):
     """``--version``: prints ``PROG VERSION`` and exits 0 (looks the version up only then)."""
 
@@ -77,12 +107,14 @@ def build_parser(prog: str, description: str, package: str, commands: Mapping[st
         argv: The command line (without the program name), used to pick which subcommand's
             options to load. With no subcommand only the overview is built.
     """
-    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser = argparse.ArgumentParser(prog=prog, description=description,
+                                     formatter_class=_HelpFormatter)
     parser.add_argument("--version", action=_VersionAction, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     chosen = _selected(argv, commands)
     for name, help_text in commands.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
+        p = sub.add_parser(name, help=help_text, description=help_text,
+                           formatter_class=_HelpFormatter)
         p.set_defaults(_module_name=f"{package}.cmd_{name}")
         if name == chosen:
             importlib.import_module(f"{package}.cmd_{name}").add_arguments(p)

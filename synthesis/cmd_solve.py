@@ -15,8 +15,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from dataclasses import asdict, dataclass
 from typing import Any
+
+from synthesis.record import Record, as_dict
 
 __all__ = ["SolveReport", "add_arguments", "run", "solve_file"]
 
@@ -25,8 +26,7 @@ EXIT_INPUT_ERROR = 2
 EXIT_UNREALIZABLE = 3
 
 
-@dataclass(frozen=True)
-class SolveReport:
+class SolveReport(Record, frozen=True):
     """Verdict and statistics for one spec.
 
     Attributes:
@@ -187,7 +187,7 @@ def run(args: argparse.Namespace) -> int:
             continue
         any_unrealizable |= not report.realizable
         if args.json:
-            _emit(asdict(report))
+            _emit(as_dict(report))
         else:
             print(_describe(report), flush=True)
         _warn_vacuous(path)

@@ -20,11 +20,11 @@ and the primed copy to the owner's TRANS; :meth:`Encoding.range_constraint` buil
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from synthesis.bdd import BDDManager, Kit, kit_for, make_manager
 from synthesis.coder import Coder, bit_count, bit_names, prime_name, value_bits
+from synthesis.record import Record
 from synthesis.spec import (
     Add,
     BinOp,
@@ -48,8 +48,7 @@ BDD = Any
 """A node of the backend (``dd.cudd.Function`` or ``dd.autoref.Function``)."""
 
 
-@dataclass(frozen=True)
-class Term:
+class Term(Record, frozen=True):
     """An integer term: value = unsigned(bits) + offset (bits little-endian BDDs).
 
     ``top`` bounds unsigned(bits) over every assignment (``2**len(bits) - 1`` for a variable's

@@ -3,9 +3,10 @@
 Expressions are Boolean formulas (:class:`BoolConst`, :class:`Var` of a Boolean variable,
 :class:`Not`, :class:`BinOp`, :class:`Compare`) and integer terms (:class:`IntConst`,
 :class:`Var` of an integer variable, :class:`Add`). Integer arithmetic is exact (no
-wrap-around), as in Slugs. Nodes are frozen dataclasses compared structurally; ``.slugsin``
-memory buffers make an AST a DAG (shared subtrees), so everything here walks it iteratively,
-memoised on node identity: any depth, shared sub-DAGs visited once.
+wrap-around), as in Slugs. Nodes are frozen records (:mod:`synthesis.record`: frozen dataclass
+semantics) compared structurally; ``.slugsin`` memory buffers make an AST a DAG (shared
+subtrees), so everything here walks it iteratively, memoised on node identity: any depth, shared
+sub-DAGs visited once.
 
 - builders: :func:`fold`, :func:`conjoin`, :func:`disjoin` (left-nested, as Slugs groups);
 - walking: :func:`children`, :func:`variables_of`, :func:`primed_vars`;
@@ -20,8 +21,9 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Literal
+
+from synthesis.record import Record
 
 __all__ = [
     "Add",
@@ -57,30 +59,26 @@ CmpOp = Literal["=", "!=", "<", "<=", ">", ">="]
 # --------------------------------------------------------------------------- the AST
 
 
-@dataclass(frozen=True)
-class BoolConst:
+class BoolConst(Record, frozen=True):
     """TRUE or FALSE."""
 
     value: bool
 
 
-@dataclass(frozen=True)
-class IntConst:
+class IntConst(Record, frozen=True):
     """An integer literal."""
 
     value: int
 
 
-@dataclass(frozen=True)
-class Var:
+class Var(Record, frozen=True):
     """A reference to a declared variable, current (``x``) or next-state (``x'``)."""
 
     name: str
     primed: bool = False
 
 
-@dataclass(frozen=True)
-class Bit:
+class Bit(Record, frozen=True):
     """One bit of an integer variable's Slugs encoding, as a Boolean (Slugs' bit names).
 
     Bit `index` of the unsigned number ``v - lo`` of ``v:lo...hi``, named ``v@0.lo.hi`` (index
@@ -102,15 +100,13 @@ class Bit:
         return f"{self.name}@{self.index}"
 
 
-@dataclass(frozen=True)
-class Not:
+class Not(Record, frozen=True):
     """Boolean negation."""
 
     arg: Expr
 
 
-@dataclass(frozen=True)
-class BinOp:
+class BinOp(Record, frozen=True):
     """A binary Boolean connective: ``&``, ``|``, ``->``, ``<->`` or ``^`` (xor)."""
 
     op: BoolOp
@@ -118,8 +114,7 @@ class BinOp:
     right: Expr
 
 
-@dataclass(frozen=True)
-class Compare:
+class Compare(Record, frozen=True):
     """An integer comparison ``left op right``; both sides are integer terms."""
 
     op: CmpOp
@@ -127,8 +122,7 @@ class Compare:
     right: Expr
 
 
-@dataclass(frozen=True)
-class Add:
+class Add(Record, frozen=True):
     """Exact integer addition of two integer terms."""
 
     left: Expr

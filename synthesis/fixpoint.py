@@ -33,10 +33,10 @@ the next Y', so priming happens once per X step.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 from synthesis.encoding import BDD
 from synthesis.game import Game
+from synthesis.record import Record
 
 __all__ = [
     "Solution",
@@ -50,8 +50,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
-class Solution:
+class Solution(Record, frozen=True, eq=False):
     """The winning region and the fixpoint iterates of a solved game.
 
     Attributes:
@@ -71,8 +70,7 @@ class Solution:
     y_iterations: int = 0
 
 
-@dataclass(frozen=True, eq=False)
-class _Attractor:
+class _Attractor(Record, frozen=True, eq=False):
     """Result of one mu Y: its value, iterates, and the nu X values at the limit."""
 
     y: BDD

@@ -19,11 +19,11 @@ unprimed bits) as in Slugs' transition-based fixpoint.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 from synthesis.bdd import BDDManager, Reordering
 from synthesis.encoding import BDD, Encoding
+from synthesis.record import Record
 from synthesis.spec import (
     SLUGS_HEADER,
     Clause,
@@ -39,8 +39,7 @@ __all__ = ["Game", "GameStats", "check_sections", "compile_spec"]
 _SECTION_TITLES = SLUGS_HEADER  # section -> Slugs header, e.g. env_safety -> ENV_TRANS
 
 
-@dataclass(frozen=True)
-class GameStats:
+class GameStats(Record, frozen=True):
     """Sizes of a compiled game.
 
     Attributes:
@@ -63,8 +62,7 @@ class GameStats:
     backend: str
 
 
-@dataclass(frozen=True, eq=False)
-class Game:
+class Game(Record, frozen=True, eq=False):
     """A GR(1) game over BDDs (see the module docstring for the meaning of each part).
 
     Attributes:

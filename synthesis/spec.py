@@ -17,7 +17,6 @@ the data model they are part of.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from typing import Literal
 
 from synthesis.errors import SpecError
@@ -40,6 +39,7 @@ from synthesis.expr import (
     primed_vars,
     variables_of,
 )
+from synthesis.record import Record, field
 
 __all__ = [
     "SLUGS_HEADER",
@@ -71,8 +71,7 @@ __all__ = [
 # --------------------------------------------------------------------------- variables
 
 
-@dataclass(frozen=True)
-class Variable:
+class Variable(Record, frozen=True):
     """A declared variable.
 
     Attributes:
@@ -141,8 +140,7 @@ SLUGS_HEADER: dict[Section, str] = {
 }
 
 
-@dataclass(frozen=True)
-class Clause:
+class Clause(Record, frozen=True):
     """One line of a section: a conjunct (INIT/TRANS) or one goal (LIVENESS).
 
     Attributes:
@@ -169,8 +167,7 @@ class Clause:
         return f"{where}: {body}" if where and body else (where or body)
 
 
-@dataclass(frozen=True)
-class Spec:
+class Spec(Record, frozen=True):
     """A GR(1) specification.
 
     Attributes:

@@ -78,6 +78,8 @@ NOT_ON_SOLVE_PATH = (
     "astutils", "ply",  # dd._parser: dd's string expressions (BDD.add_expr)
     "shelve", "json",  # dd._copy (json only with --json)
     "synthesis.wellformed", "synthesis.core",  # `gr1-synth check` / `core`; solve: vacuity only
+    "dataclasses", "inspect",  # the solve path's value classes are synthesis.record.Record
+    "pathlib", "shutil",  # os.path in the parser; argparse told the terminal width (cli.py)
 )
 
 
@@ -90,8 +92,8 @@ def _solve_code(spec: Path, *, via: str = "synthesis.cli") -> str:
         "from synthesis.bdd import deferred_modules\n"
         f"loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules]\n"
         "assert not loaded, loaded\n"
-        "assert deferred_modules() == ['dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', "
-        "'pickle', 'pprint'], deferred_modules()\n"
+        "from synthesis.bdd import _DEFERRED_WITH_CUDD\n"
+        "assert deferred_modules() == sorted(_DEFERRED_WITH_CUDD), deferred_modules()\n"
         "assert 'dd.cudd' in sys.modules\n"
     )
 
@@ -123,12 +125,13 @@ def test_python_m_synthesis_solve_imports_only_what_it_needs(tmp_path: Path) -> 
                           timeout=120, check=False)
     assert done.returncode == 0, done.stderr
     assert "warning: vacuous" in done.stderr
-    assert "LOADED [] DEFERRED ['dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', 'pickle', " \
-           "'pprint']" in done.stderr, done.stderr
+    from synthesis.bdd import _DEFERRED_WITH_CUDD
+
+    assert f"LOADED [] DEFERRED {sorted(_DEFERRED_WITH_CUDD)}" in done.stderr, done.stderr
 
 
 def test_dd_features_work_after_deferred_import(tmp_path: Path) -> None:
-    """Everything dd.cudd defers to dd._copy, dd._parser, dd.autoref, dd.bdd, pickle still works."""
+    """dd's features that use the deferred modules still work, and so do those modules."""
     code = (
         "import sys, types\n"
         "from synthesis.bdd import deferred_modules, import_backend, make_manager\n"
@@ -152,8 +155,13 @@ def test_dd_features_work_after_deferred_import(tmp_path: Path) -> None:
         "assert pickle.loads(pickle.dumps({'a': (1, 2)})) == {'a': (1, 2)}\n"
         "from pickle import HIGHEST_PROTOCOL\n"
         "assert pprint.pformat([1]) == '[1]'\n"
+        "import shlex, subprocess, textwrap\n"
+        "assert shlex.split('a b') == ['a', 'b'] and textwrap.dedent('  x') == 'x'\n"
+        "assert 'run' in dir(subprocess)\n"
+        "assert subprocess.run([sys.executable, '-c', 'pass']).returncode == 0\n"
         "assert deferred_modules() == [], deferred_modules()\n"
-        "for name in ('dd._copy', 'dd._parser', 'dd.autoref', 'dd.bdd', 'pickle', 'pprint'):\n"
+        "from synthesis.bdd import _DEFERRED_WITH_CUDD\n"
+        "for name in _DEFERRED_WITH_CUDD:\n"
         "    mod = sys.modules[name]\n"
         "    assert type(mod) is types.ModuleType, name\n"
         "    assert type(mod.__loader__).__name__ == 'SourceFileLoader', name\n"

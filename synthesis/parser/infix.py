@@ -7,11 +7,11 @@ all binary connectives group from the left, as in Slugs. See :mod:`synthesis.par
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 from synthesis.errors import SpecSyntaxError
 from synthesis.expr import Add, BinOp, BoolConst, Compare, Expr, IntConst, Not, Var
 from synthesis.parser.source import INT_RE, KEYWORDS, MAX_DIGITS, NAME_RE, Line, Ref, slugs_bit
+from synthesis.record import Record
 from synthesis.spec import Spec
 
 __all__ = ["parse_infix", "tokenize"]
@@ -36,8 +36,7 @@ _CMP_OPS = frozenset({"=", "!=", "<", "<=", ">", ">="})
 _BINARY_LEVELS = (("<->",), ("->",), ("^",), ("|",), ("&",))
 
 
-@dataclass(frozen=True)
-class _Tok:
+class _Tok(Record, frozen=True):
     """An infix token: kind (``name``, ``int``, ``end`` or the canonical operator)."""
 
     kind: str
@@ -90,8 +89,7 @@ def tokenize(ln: Line, path: str, stop_at_comment: bool = True) -> list[_Tok]:
     return toks
 
 
-@dataclass(frozen=True)
-class _Node:
+class _Node(Record, frozen=True):
     """A parsed subexpression with its type and first column."""
 
     expr: Expr

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 from synthesis.errors import SynthesisError
 from synthesis.expr import BinOp, BoolConst, Expr, Not, Var
 from synthesis.parser.source import INT_RE, MAX_DIGITS, Line, Ref, slugs_bit
+from synthesis.record import Record, field
 from synthesis.spec import Spec
 
 __all__ = ["PREFIX_WORDS", "NotPrefix", "lenient_prefix_ok", "parse_prefix", "prefix_resolver",
@@ -32,8 +32,7 @@ class NotPrefix(SynthesisError):
         self.message = message
 
 
-@dataclass
-class _Frame:
+class _Frame(Record):
     """A prefix operator waiting for its arguments (``$`` frames are memory buffers)."""
 
     op: str

@@ -7,10 +7,9 @@ prefix only. See :mod:`synthesis.parser` for the formats.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from synthesis.errors import SpecSyntaxError
 from synthesis.expr import Expr
@@ -34,7 +33,11 @@ from synthesis.parser.source import (
     split_lines,
     strip_bom,
 )
+from synthesis.record import Record, field
 from synthesis.spec import SECTIONS, SLUGS_HEADER, Clause, Section, Spec, Variable
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 __all__ = ["Format", "detect_format", "parse_file", "parse_formula", "parse_slugsin",
            "parse_structured"]
@@ -48,8 +51,7 @@ _DECL_HEADERS = ("[INPUT]", "[OUTPUT]")
 _KNOWN_HEADERS = (*_DECL_HEADERS, *HEADER_TO_SECTION)
 
 
-@dataclass
-class _Layout:
+class _Layout(Record):
     """Lines of a file sorted into sections (before any formula is parsed)."""
 
     decls: dict[str, list[Line]] = field(default_factory=lambda: {h: [] for h in _DECL_HEADERS})
@@ -310,6 +312,14 @@ def parse_formula(text: str, spec: Spec, *, path: str = "<expr>") -> Expr:
 
 
 
+def _suffix(path: str | Path) -> str:
+    """``pathlib.PurePath(path).suffix`` (pathlib itself costs start-up time)."""
+    parts = [p for p in os.fspath(path).split(os.sep) if p not in ("", ".")]
+    name = parts[-1] if parts else ""
+    dot = name.rfind(".")
+    return name[dot:] if 0 < dot < len(name) - 1 else ""
+
+
 def detect_format(text: str, path: str | Path = "") -> Format:
     """Tells the formats apart: by extension, else by content.
 
@@ -317,7 +327,7 @@ def detect_format(text: str, path: str | Path = "") -> Format:
     no integer and every clause line is syntactically a prefix formula; otherwise it is
     structured.
     """
-    suffix = Path(path).suffix.lower()
+    suffix = _suffix(path).lower()
     if suffix in _SLUGSIN_SUFFIXES:
         return "slugsin"
     if suffix in _STRUCTURED_SUFFIXES:
@@ -347,7 +357,8 @@ def parse_file(path: str | Path) -> Spec:
     """
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        with open(path, "rb") as f:
+            data = f.read()
     except OSError as e:
         raise SpecSyntaxError(name, 1, None, f"cannot read file: {e.strerror or e}") from None
     text = decode_utf8(data, name)

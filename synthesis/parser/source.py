@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 from synthesis.coder import bit_names
 from synthesis.errors import SpecSyntaxError
 from synthesis.expr import Bit
+from synthesis.record import Record
 from synthesis.spec import Spec
 
 __all__ = ["INT_RE", "KEYWORDS", "MAX_DIGITS", "NAME_RE", "Line", "Ref", "comment_label",
@@ -20,8 +20,7 @@ MAX_DIGITS = 1000
 """Longest integer literal accepted (Python refuses to convert much longer ones by default)."""
 
 
-@dataclass(frozen=True)
-class Line:
+class Line(Record, frozen=True):
     """One physical source line: number, raw text and the offset of its stripped content."""
 
     number: int
@@ -54,8 +53,7 @@ def comment_label(content: str) -> str:
     return content.lstrip("#").strip()
 
 
-@dataclass(frozen=True)
-class Ref:
+class Ref(Record, frozen=True):
     """A variable reference as written: name, primed, column."""
 
     name: str

@@ -10,11 +10,14 @@ buffer instead, which keeps its size linear.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from pathlib import Path
 
 from synthesis.expr import Add, BinOp, Bit, BoolConst, Compare, Expr, IntConst, Not, Var, children
 from synthesis.expr import format_expr as _format_expr
 from synthesis.spec import SECTIONS, SLUGS_HEADER, Clause, Spec
+
+TYPE_CHECKING = False  # not typing.TYPE_CHECKING: this module does not need typing
+if TYPE_CHECKING:
+    from pathlib import Path
 
 __all__ = ["format_formula", "format_structured", "write_structured"]
 
@@ -133,4 +136,6 @@ def format_structured(spec: Spec) -> str:
 
 def write_structured(spec: Spec, path: str | Path) -> None:
     """Writes :func:`format_structured` output to `path` (UTF-8)."""
+    from pathlib import Path  # here only: the parser's import stays light
+
     Path(path).write_text(format_structured(spec), encoding="utf-8")

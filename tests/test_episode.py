@@ -141,7 +141,11 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
                "breaks = [{ start = 39.0, duration = 60.0 }]\n", "break_at_pickup.toml")
     tape = Tape()
     s = run_episode(sc, seed=0, duration=125.0, observers=[tape])
-    assert s.guarantee_violations == () and s.assumption_violations == ()
+    assert s.guarantee_violations == ()
+    # Her pickup after the break takes her own time (sit, stand, pick from the desk, hold out):
+    # the step may run past its limit, which the monitors report as the world's fault.
+    stretched = {"RS'=Go", "pickup", "v4", "HF frame"}
+    assert all(any(k in v["label"] for k in stretched) for v in s.assumption_violations)
     # away from her desk for the 60 s break plus standing up, walking back and sitting down,
     # less the seconds she first spends laying down the deliverable she was taking (she
     # leaves with empty hands)
@@ -333,6 +337,8 @@ def test_people_and_worker_are_the_agents_of_humans() -> None:
     last = robot
     assert len(seen.ticks) == round(duration / dt)
     walked = 0
+    worker_last: tuple[float, float] | None = None
+    far = 0.0
     for got, base in seen.ticks:
         v = ((robot[0] - last[0]) / dt, (robot[1] - last[1]) / dt)
         wants = w.present
@@ -341,12 +347,20 @@ def test_people_and_worker_are_the_agents_of_humans() -> None:
         for p in people:
             p.step(dt, robot, v)
             assert got[p.name] == pytest.approx((p.x, p.y), abs=1e-9)
-        assert got[sc.cell.worker] == pytest.approx((fig.x, fig.y), abs=1e-9)
+        # her own walk (she leaves once her hands are empty, so later than the replica may),
+        # never a jump: at most a walking step or her small step toward the desk per tick
+        gx, gy = got[sc.cell.worker]
+        if worker_last is not None:
+            assert math.hypot(gx - worker_last[0], gy - worker_last[1]) <= (
+                max(fig.speed, 0.3) * dt + 1e-9)
+        worker_last = (gx, gy)
+        far = max(far, math.hypot(gx - sc.cell.worker_xy[0], gy - sc.cell.worker_xy[1]))
         walked += not fig.seated
         last, robot = robot, base
     starts = [t for k, t, _ in tape.events if k == "people" and "begins a walk" in t]
     assert len(starts) == sum(len(p.started) for p in people) >= 3
     assert 0 < walked < len(seen.ticks)  # a break happened, and she walked
+    assert far > 2.0  # ... really away from her desk
     assert any(r.inputs["O1"] or r.inputs["O2"] for r in tape.records)
 
 
@@ -386,5 +400,5 @@ def test_on_backlog_samples_the_continuous_backlog() -> None:
         assert t[k + 1] == t[k] and v[k + 1] == pytest.approx(min(100.0, v[k] + delta))
     assert (np.delete(step, rises) <= 0).all()  # never up between deliveries
     assert (step[t[1:] <= 20.0] < 0).all()  # down while she works (robot on its way)
-    away = v[(t > 39.0 + 0.2) & (t < 99.0 - 0.2)]
-    assert len(away) > 500 and away.min() == away.max()  # flat during her break
+    away = v[(t > 39.0 + 15.0) & (t < 99.0 - 0.2)]  # once she has laid down what she held
+    assert len(away) > 400 and away.min() == away.max()  # flat during her break

@@ -954,10 +954,15 @@ class WorkerHands:
         y = float(p[1])
         edge = self.desk[0] - 0.3
         yield from self._stand()
-        yield from self._move((edge + 0.05, y, 1.0), pinch, PAD_OPEN)
-        yield from self._move((edge - 0.02, y, 0.98), pinch, self._aperture(item, pinch))
-        yield from self._move((edge - 0.02, y, 0.55), pinch, self._aperture(item, pinch),
-                              speed=0.8)
+        for point, speed in (((edge + 0.05, y, 1.0), HAND_SPEED), ((edge - 0.02, y, 0.98),
+                             HAND_SPEED), ((edge - 0.02, y, 0.55), 0.8)):
+            if self.leaving:  # a break before she has it: she leaves it in the satchel
+                yield from self._rest()
+                return
+            yield from self._move(point, pinch, self._aperture(item, pinch), speed=speed)
+        if self.leaving:
+            yield from self._rest()
+            return
         yield from self._grasp(item, pinch)
         if not w.worker_holds(item):
             self.emit("worker", f"she missed {item} in the satchel", "warn")

@@ -105,7 +105,8 @@ def test_the_livelock_episode_ends_with_the_robot_free_to_go() -> None:
 
 def test_items_are_conserved_and_every_pose_write_is_counted() -> None:
     s = run_episode(load(SCENARIOS / "paper_bl30.toml"), seed=0, duration=150.0)
-    layout_items = {"work_0", "work_1", "deliverable_0", "deliverable_1"}
+    layout = load(SCENARIOS / "paper_bl30.toml").cell
+    layout_items = {*layout.work_items, *layout.deliverables}
     assert set(s.items) == layout_items
     assert all(place != "floor" for place in s.items.values()), s.items
     assert s.items["work_0"] in {"counter", "gripper", "worker_hand"}

@@ -208,7 +208,8 @@ def test_no_grasp_weld_exists_and_pose_writes_are_counted(world: World) -> None:
     assert world.teleports == 0
     places = world.item_places()
     assert places == {"work_0": "worker_hand", "work_1": "counter",
-                      "deliverable_0": "satchel", "deliverable_1": "satchel"}
+                      "deliverable_0": "satchel", "deliverable_1": "satchel",
+                      "deliverable_2": "stock"}
 
 
 def test_items_start_in_tray_hand_and_counter_and_ride_along(world: World) -> None:

@@ -15,6 +15,18 @@
         <geom type="box" contype="1" conaffinity="3" friction="1 0.02 0.001" rgba="0.55000000000000004 0.41999999999999998 0.29999999999999999 1"/>
       </default>
     </default>
+    <default class="clerk/">
+      <default class="clerk/clerk">
+        <joint armature="0.20000000000000001" damping="20"/>
+        <geom contype="0" conaffinity="0" group="2" density="0" rgba="0.34999999999999998 0.45000000000000001 0.75 1"/>
+        <position forcerange="-80 80" kp="2000" kv="150"/>
+        <default class="clerk/pad">
+          <joint type="slide" axis="1 0 0" armature="0.01" damping="2"/>
+          <geom type="box" contype="1" conaffinity="3" condim="4" group="0" size="0.0040000000000000001 0.014999999999999999 0.035000000000000003" friction="1.5 0.050000000000000003 0.001" density="2000" solref="0.0050000000000000001 1" rgba="0.14999999999999999 0.14999999999999999 0.20000000000000001 1"/>
+          <position forcerange="-12 12" kp="400" kv="8"/>
+        </default>
+      </default>
+    </default>
     <default class="desk/">
       <default class="desk/desk">
         <geom type="box" contype="1" conaffinity="3" friction="1 0.02 0.001" rgba="0.45000000000000001 0.34999999999999998 0.25 1"/>
@@ -76,6 +88,7 @@
     <default class="work_1/"/>
     <default class="deliverable_0/"/>
     <default class="deliverable_1/"/>
+    <default class="deliverable_2/"/>
   </default>
   <asset>
     <texture name="skybox" class="/" type="skybox" builtin="gradient" rgb1="0.55000000000000004 0.65000000000000002 0.80000000000000004" rgb2="0.10000000000000001 0.10000000000000001 0.14999999999999999" width="64" height="64"/>
@@ -90,6 +103,42 @@
       <geom name="counter/cabinet" class="counter/counter" size="0.25 0.5 0.34999999999999998" pos="0 0 0.34999999999999998"/>
       <geom name="counter/top" class="counter/counter" size="0.27000000000000002 0.52000000000000002 0.01" pos="0 0 0.70999999999999996" rgba="0.80000000000000004 0.80000000000000004 0.78000000000000003 1"/>
       <site name="counter/drop_site" class="counter/" group="5" pos="-0.070000000000000007 0 0.71999999999999997" size="0.02"/>
+    </body>
+    <body pos="-0.69999999999999996 0 0" name="clerk/">
+      <geom name="clerk/stock_shelf" class="clerk/" type="box" contype="1" conaffinity="3" size="0.17000000000000001 0.25 0.35999999999999999" friction="1 0.02 0.001" pos="-0.55000000000000004 0 0.35999999999999999" rgba="0.45000000000000001 0.34999999999999998 0.25 1"/>
+      <geom name="clerk/stock_top" class="clerk/" type="box" contype="1" conaffinity="3" size="0.17999999999999999 0.26000000000000001 0.01" friction="1 0.02 0.001" pos="-0.55000000000000004 0 0.70999999999999996" rgba="0.75 0.75 0.69999999999999996 1"/>
+      <site name="clerk/stock_site" class="clerk/" group="5" pos="-0.55000000000000004 0 0.71999999999999997" size="0.02"/>
+      <geom name="clerk/post_l" class="clerk/clerk" type="cylinder" size="0.02 0.69999999999999996" pos="-0.80000000000000004 0.59999999999999998 0.69999999999999996"/>
+      <geom name="clerk/post_r" class="clerk/clerk" type="cylinder" size="0.02 0.69999999999999996" pos="-0.80000000000000004 -0.59999999999999998 0.69999999999999996"/>
+      <geom name="clerk/beam" class="clerk/clerk" type="box" size="0.02 0.62 0.02" pos="-0.80000000000000004 0 1.3999999999999999"/>
+      <body name="clerk/carriage_x" childclass="clerk/clerk" pos="0 0 1.3999999999999999" gravcomp="1">
+        <inertial pos="0 0 0" mass="2" diaginertia="0.02 0.02 0.02"/>
+        <joint name="clerk/x" type="slide" axis="1 0 0" range="-0.75 0.45000000000000001"/>
+        <geom name="clerk/rail_x" type="box" size="0.029999999999999999 0.02 0.02"/>
+        <body name="clerk/carriage_y" gravcomp="1">
+          <inertial pos="0 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>
+          <joint name="clerk/y" type="slide" axis="0 1 0" range="-0.5 0.5"/>
+          <geom name="clerk/rail_y" type="box" size="0.029999999999999999 0.029999999999999999 0.029999999999999999"/>
+          <body name="clerk/hand" gravcomp="1">
+            <inertial pos="0 0 0.050000000000000003" mass="1" diaginertia="0.0050000000000000001 0.0050000000000000001 0.0050000000000000001"/>
+            <joint name="clerk/z" type="slide" axis="0 0 1" range="-1.1000000000000001 -0.25"/>
+            <joint name="clerk/yaw" type="hinge" axis="0 0 1" range="-0.29999999999999999 3.4500000000000002" armature="0.02" damping="1"/>
+            <geom name="clerk/wrist" type="cylinder" size="0.012 0.59999999999999998" pos="0 0 0.68999999999999995"/>
+            <geom name="clerk/palm" type="box" size="0.13500000000000001 0.02 0.0080000000000000002" pos="0 0 0.085000000000000006"/>
+            <site name="clerk/grip_site" group="5" pos="0 0 0" size="0.01"/>
+            <body name="clerk/pad_a" pos="-0.125 0 0" gravcomp="1">
+              <joint name="clerk/pad_a" class="clerk/pad" range="0 0.12"/>
+              <geom name="clerk/pad_a" class="clerk/pad"/>
+              <geom name="clerk/pad_a_stem" type="box" size="0.0030000000000000001 0.01 0.025000000000000001" pos="0 0 0.055"/>
+            </body>
+            <body name="clerk/pad_b" pos="0.125 0 0" gravcomp="1">
+              <joint name="clerk/pad_b" class="clerk/pad" range="-0.12 0"/>
+              <geom name="clerk/pad_b" class="clerk/pad"/>
+              <geom name="clerk/pad_b_stem" type="box" size="0.0030000000000000001 0.01 0.025000000000000001" pos="0 0 0.055"/>
+            </body>
+          </body>
+        </body>
+      </body>
     </body>
     <body pos="4.3499999999999996 0 0" name="desk/">
       <geom name="desk/top" class="desk/desk" size="0.29999999999999999 0.59999999999999998 0.014999999999999999" pos="0 0 0.70499999999999996"/>
@@ -272,6 +321,10 @@
       <freejoint name="deliverable_1/free/"/>
       <geom name="deliverable_1/folder" class="deliverable_1/" type="box" contype="1" conaffinity="3" size="0.012 0.089999999999999997 0.070000000000000007" friction="1 0.02 0.001" mass="0.29999999999999999" solref="0.0050000000000000001 1" rgba="0.20000000000000001 0.59999999999999998 0.29999999999999999 1"/>
     </body>
+    <body pos="0 4.2000000000000002 0.10000000000000001" name="deliverable_2/">
+      <freejoint name="deliverable_2/free/"/>
+      <geom name="deliverable_2/folder" class="deliverable_2/" type="box" contype="1" conaffinity="3" size="0.012 0.089999999999999997 0.070000000000000007" friction="1 0.02 0.001" mass="0.29999999999999999" solref="0.0050000000000000001 1" rgba="0.20000000000000001 0.59999999999999998 0.29999999999999999 1"/>
+    </body>
   </worldbody>
   <contact>
     <exclude name="//unnamed_contact_0" body1="worker/" body2="work_0/"/>
@@ -282,16 +335,25 @@
     <exclude name="//unnamed_contact_5" body1="worker/hand" body2="deliverable_0/"/>
     <exclude name="//unnamed_contact_6" body1="worker/" body2="deliverable_1/"/>
     <exclude name="//unnamed_contact_7" body1="worker/hand" body2="deliverable_1/"/>
+    <exclude name="//unnamed_contact_8" body1="worker/" body2="deliverable_2/"/>
+    <exclude name="//unnamed_contact_9" body1="worker/hand" body2="deliverable_2/"/>
   </contact>
   <equality>
     <weld name="hold_work_0" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="work_0/"/>
     <weld name="hold_work_1" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="work_1/"/>
     <weld name="hold_deliverable_0" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="deliverable_0/"/>
     <weld name="hold_deliverable_1" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="deliverable_1/"/>
+    <weld name="hold_deliverable_2" class="/" active="false" solref="0.0040000000000000001 1" body1="worker/hand" body2="deliverable_2/"/>
+    <joint name="clerk/pads_linked" class="clerk/" joint1="clerk/pad_b" joint2="clerk/pad_a" polycoef="0 -1 0 0 0"/>
     <joint name="hsrb/torso_follows_lift" class="hsrb/" solref="0.0050000000000000001 1" joint1="hsrb/torso_lift_joint" joint2="hsrb/arm_lift_joint" polycoef="0 0.5 0 0 0"/>
     <joint name="hsrb/fingers_mirror" class="hsrb/" solref="0.0050000000000000001 1" joint1="hsrb/hand_r_proximal_joint" joint2="hsrb/hand_motor_joint" polycoef="0 1 0 0 0"/>
   </equality>
   <actuator>
+    <position name="clerk/x" class="clerk/clerk" ctrlrange="-0.75 0.45000000000000001" joint="clerk/x"/>
+    <position name="clerk/y" class="clerk/clerk" ctrlrange="-0.5 0.5" joint="clerk/y"/>
+    <position name="clerk/z" class="clerk/clerk" ctrlrange="-1.1000000000000001 -0.25" joint="clerk/z"/>
+    <position name="clerk/yaw" class="clerk/clerk" ctrlrange="-0.29999999999999999 3.4500000000000002" forcerange="-20 20" joint="clerk/yaw" kp="60" kv="6"/>
+    <position name="clerk/pad_a" class="clerk/pad" ctrlrange="0 0.14000000000000001" forcerange="-24 24" joint="clerk/pad_a"/>
     <general name="hsrb/base_vx" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-553.35000000000002 553.35000000000002" actrange="-0.22 0.22" joint="hsrb/base_x_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="hsrb/base_vy" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-553.35000000000002 553.35000000000002" actrange="-0.22 0.22" joint="hsrb/base_y_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="hsrb/base_wz" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-73.599999999999994 73.599999999999994" actrange="-1 1" joint="hsrb/base_yaw_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="100" biasprm="0 0 -100"/>
@@ -319,6 +381,6 @@
     <jointpos name="hsrb/hand_motor_joint_pos" joint="hsrb/hand_motor_joint"/>
   </sensor>
   <keyframe>
-    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 4.2399999999999993 -0.15000000000000002 0.9700000000000002 1 0 0 0 -0.62999999999999989 0.29999999999999999 0.79000000000000004 1 0 0 0 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0"/>
+    <key name="home" time="0" qpos="0 0 0 0 0 0 0 0 0 0 0 0 0 0 -1.5708 -1.5708 0 0.5 0.5 0 1.5707963 -1.5707963 1.5707963 -1.5707963 0 0 4.2399999999999993 -0.15000000000000002 0.9700000000000002 1 0 0 0 -0.62999999999999989 0.29999999999999999 0.79000000000000004 1 0 0 0 -0.23499999999999999 0 0.376 1 0 0 0 -0.19500000000000001 0 0.376 1 0 0 0 -1.1200000000000001 0 0.79000000000000004 1 0 0 0" mpos="1.2 3 0 2.3999999999999999 -3 0 4.8999999999999995 0 0" mquat="0.70710678118654757 0 0 0.70710678118654746 0.70710678118654757 0 0 0.70710678118654746 1 0 0 0" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0 0"/>
   </keyframe>
 </mujoco>

@@ -8,6 +8,8 @@ it (issue 13). Every item pose write after reset is counted (`teleports`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import mujoco
@@ -26,6 +28,33 @@ GRASP_RADIUS = 0.06
 _TRAY_SLOT_DX = 0.04  # m between deliverables standing side by side in the satchel
 
 
+@dataclass(frozen=True)
+class _ClerkIndex:
+    """Ids of the Inventory clerk's parts (assets/cell/clerk.xml, namespace ``clerk/``)."""
+
+    frame_body: int
+    qpos: dict[str, int]
+    actuator: dict[str, int]
+    pads: dict[int, str]
+    grip_site: int
+    stock_site: int
+    stock_top: int
+
+    @classmethod
+    def from_model(cls, model: mujoco.MjModel) -> _ClerkIndex:
+        joints = ("x", "y", "z", "yaw", "pad_a", "pad_b")
+        rid = robot_mod._id
+        return cls(
+            frame_body=int(model.body_parentid[rid(model, "body", "clerk/carriage_x")]),
+            qpos={j: int(model.jnt_qposadr[rid(model, "joint", f"clerk/{j}")]) for j in joints},
+            actuator={j: rid(model, "actuator", f"clerk/{j}") for j in joints[:5]},
+            pads={rid(model, "geom", "clerk/pad_a"): "a", rid(model, "geom", "clerk/pad_b"): "b"},
+            grip_site=rid(model, "site", "clerk/grip_site"),
+            stock_site=rid(model, "site", "clerk/stock_site"),
+            stock_top=rid(model, "geom", "clerk/stock_top"),
+        )
+
+
 class ItemsMixin:
     """Grasping and items (part of `World`)."""
 
@@ -40,6 +69,7 @@ class ItemsMixin:
     _resetting: bool
     _fingers: dict[int, str]
     _geom_item: dict[int, str]
+    _robot_geoms: np.ndarray
 
     time: Any
     worker_hand_position: Any
@@ -231,6 +261,22 @@ class ItemsMixin:
         pos = (base[0], base[1] + 0.3 - 0.15 * slot, COUNTER_TOP_Z + self._half_height(name))
         self.set_item_pose(name, pos)
 
+    def place_item_on_stock(self, name: str, slot: int = 0) -> None:
+        """Stands an item on the Inventory's stock shelf, long side along y (teleport: set-up;
+        slots step from the shelf's counter side backwards, as the clerk fills them)."""
+        from hri_sim.cell.clerk import STOCK_PITCH
+
+        c = self.stock_position()
+        hx, _ = self.stock_half_size()
+        yaw = np.pi / 2 if self._item_long_axis(name) == 0 else 0.0
+        pos = (c[0] + hx - 0.05 - STOCK_PITCH * slot, c[1], c[2] + self._half_height(name))
+        self.set_item_pose(name, pos, (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)))
+
+    def _item_long_axis(self, name: str) -> int:
+        g = min(self._item_geoms(name))
+        h = self.model.geom_size[g]
+        return 0 if h[0] > h[1] else 1
+
     def place_item_on_desk(self, name: str, slot: int = 0) -> None:
         """Lays an item on the desk's in-box (teleport; slots step along the desk)."""
         base = self.data.site_xpos[self.index.desk_site]
@@ -263,16 +309,21 @@ class ItemsMixin:
         return inside and -0.01 <= lowest - surface <= 0.015
 
     def item_place(self, name: str) -> str:
-        """Where an item is now, by physics: ``gripper``, ``satchel``, ``worker_hand``,
-        ``counter``, ``desk``, ``floor`` or ``elsewhere``."""
+        """Where an item is now, by physics: ``gripper``, ``worker_hand``, ``clerk_hand``,
+        ``satchel``, ``counter``, ``stock`` (the Inventory's shelf), ``desk``, ``floor`` or
+        ``elsewhere``."""
         if self.holding() == name:
             return "gripper"
         if "hold" in self.item_welds(name):
             return "worker_hand"
+        if self.clerk_holds(name):
+            return "clerk_hand"
         if self.in_satchel(name):
             return "satchel"
         if self._rests_on(name, self.index.counter_top, moving_ok=True):
             return "counter"
+        if self._rests_on(name, self._clerk.stock_top, moving_ok=True):
+            return "stock"
         if self._rests_on(name, self.index.desk_top, moving_ok=True):
             return "desk"
         if float(self.item_position(name)[2]) < 0.2:
@@ -282,6 +333,122 @@ class ItemsMixin:
     def item_places(self) -> dict[str, str]:
         """{item: `item_place`} for every item: each is somewhere at every instant."""
         return {name: self.item_place(name) for name in self.index.item_body}
+
+    def item_at_rest_on_stock(self, name: str) -> bool:
+        """Whether `name` rests (still) on the Inventory's stock shelf."""
+        return not self.item_welds(name) and self._rests_on(name, self._clerk.stock_top)
+
+    def item_box(self, name: str) -> tuple[np.ndarray, float, float, float, float]:
+        """The item's box as a hand sees it: (centre (3,), yaw of its longest horizontal axis
+        in [0, pi), half length along it, half width across it, half height along the most
+        vertical axis). Items are single boxes (assets/cell/*.xml)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        g = min(self._item_geoms(name))
+        rot = self.data.geom_xmat[g].reshape(3, 3)
+        half = self.model.geom_size[g]
+        vert = int(np.argmax(np.abs(rot[2])))
+        horiz = [k for k in range(3) if k != vert]
+        long_k, short_k = sorted(horiz, key=lambda k: -half[k])
+        axis = rot[:, long_k]
+        yaw = float(np.arctan2(axis[1], axis[0])) % np.pi
+        return (self.data.geom_xpos[g].copy(), yaw, float(half[long_k]), float(half[short_k]),
+                float(half[vert]))
+
+    def item_upright(self, name: str) -> bool:
+        """Whether the item stands on its base (its own z axis within 15 deg of vertical)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        g = min(self._item_geoms(name))
+        return bool(abs(self.data.geom_xmat[g].reshape(3, 3)[2, 2]) > np.cos(np.radians(15)))
+
+    # ---- the Inventory's clerk (its own actuated joints; hri_sim.cell.clerk drives them) ------
+    @property
+    def _clerk(self) -> _ClerkIndex:
+        idx = self.__dict__.get("_clerk_index")
+        if idx is None:
+            idx = _ClerkIndex.from_model(self.model)
+            self.__dict__["_clerk_index"] = idx
+        return idx
+
+    def clerk_origin(self) -> np.ndarray:
+        """World position (m) of the clerk's frame: hand position = origin + joint slides."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data.xpos[self._clerk.frame_body].copy()
+
+    def clerk_joint_positions(self) -> dict[str, float]:
+        """The clerk's joints now: x, y, z (m), yaw (rad), pad_a, pad_b (m)."""
+        c = self._clerk
+        return {k: float(self.data.qpos[a]) for k, a in c.qpos.items()}
+
+    def set_clerk_targets(self, targets: Mapping[str, float]) -> None:
+        """Sets the clerk's joint servo targets: x, y, z (m), yaw (rad), pad_a (m; pad_b is
+        linked to it and mirrors it)."""
+        c = self._clerk
+        for k, v in targets.items():
+            a = c.actuator.get(k)
+            if a is None:
+                raise KeyError(f"the clerk has no joint servo {k!r}; known: {sorted(c.actuator)}")
+            lo, hi = self.model.actuator_ctrlrange[a]
+            self.data.ctrl[a] = min(max(float(v), float(lo)), float(hi))
+
+    def clerk_grip_position(self) -> np.ndarray:
+        """World position (m) of the clerk's grip point (between its pads)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data.site_xpos[self._clerk.grip_site].copy()
+
+    def _clerk_touches(self) -> dict[str, set[str]]:
+        d = self.data
+        pads = self._clerk.pads
+        item_of = self._geom_item
+        out: dict[str, set[str]] = {}
+        for c in range(d.ncon):
+            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
+            if g1 in pads and g2 in item_of:
+                out.setdefault(item_of[g2], set()).add(pads[g1])
+            elif g2 in pads and g1 in item_of:
+                out.setdefault(item_of[g1], set()).add(pads[g2])
+        return out
+
+    def clerk_holds(self, name: str) -> bool:
+        """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""
+        self._item_geoms(name)
+        if {"a", "b"} - self._clerk_touches().get(name, set()):
+            return False
+        near = np.linalg.norm(self.item_position(name) - self.clerk_grip_position())
+        return bool(near <= 0.2)
+
+    def clerk_touches_robot(self) -> bool:
+        """Whether one of the clerk's pads touches a robot geom now."""
+        d = self.data
+        pads = self._clerk.pads
+        robot = self._robot_geoms
+        for c in range(d.ncon):
+            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
+            if (g1 in pads and robot[g2]) or (g2 in pads and robot[g1]):
+                return True
+        return False
+
+    def stock_position(self) -> np.ndarray:
+        """Returns the centre (m) of the stock shelf's top."""
+        return self.data.site_xpos[self._clerk.stock_site].copy()
+
+    def stock_half_size(self) -> tuple[float, float]:
+        """Half size (m, x and y) of the stock shelf's top."""
+        h = self.model.geom_size[self._clerk.stock_top]
+        return float(h[0]), float(h[1])
+
+    def satchel_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """The satchel's floor site: (world position (3,), rotation (3, 3))."""
+        mujoco.mj_kinematics(self.model, self.data)
+        site = self.robot.index.tray_site
+        return self.data.site_xpos[site].copy(), self.data.site_xmat[site].reshape(3, 3).copy()
+
+    def counter_front_x(self) -> float:
+        """x (m) of the counter top's edge facing the corridor (the counter lies on -x)."""
+        mujoco.mj_kinematics(self.model, self.data)
+        top = self.index.counter_top
+        rot = self.data.geom_xmat[top].reshape(3, 3)
+        half = self.model.geom_size[top]
+        return float(self.data.geom_xpos[top][0] + np.abs(rot[0]) @ half)
 
     def counter_drop_position(self) -> np.ndarray:
         """Returns the point (m) on the counter top where completed work is put down."""

@@ -46,7 +46,10 @@ class CellLayout:
             not crossing.
         worker: Name of the seated worker.
         work_items: Names of the completed-work items (carried in the gripper).
-        deliverables: Names of the deliverables (carried in the robot's tray).
+        deliverables: Names of the deliverables: the first two start in the robot's satchel,
+            the others on the Inventory's stock shelf (the clerk's slack: it can load the
+            satchel while the item just dropped off still lies on the counter). Names are
+            initial placements only: an item's role is where it is.
     """
 
     positions: int = 3
@@ -59,7 +62,7 @@ class CellLayout:
     park_distance: float = 3.0
     worker: str = "worker"
     work_items: tuple[str, ...] = ("work_0", "work_1")
-    deliverables: tuple[str, ...] = ("deliverable_0", "deliverable_1")
+    deliverables: tuple[str, ...] = ("deliverable_0", "deliverable_1", "deliverable_2")
     _where: str = field(default="CellLayout", repr=False, compare=False)
 
     def __post_init__(self) -> None:

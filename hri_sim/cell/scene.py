@@ -56,6 +56,11 @@ def build_cell(layout: CellLayout) -> mjcf.RootElement:
     counter = root.attach(_load_part("counter.xml", "counter"))
     counter.pos = [*layout.counter_xy, 0.0]
     counter.euler = [0, 0, math.pi]  # counter.xml's +x points away from the corridor
+    # The Inventory's clerk (issue 12): stock shelf and gantry hand beside the counter, world
+    # axes (hri_sim.cell.clerk drives it; its own joints are the only thing that move items
+    # between the counter, the stock and the satchel).
+    clerk = root.attach(_load_part("clerk.xml", "clerk"))
+    clerk.pos = [*layout.counter_xy, 0.0]
     desk = root.attach(_load_part("desk.xml", "desk"))
     desk.pos = [*layout.desk_xy, 0.0]
 

@@ -9,9 +9,13 @@ when they hold it), carried, lowered onto the counter until the wrist force/torq
 shows contact, and released there (it then rests on the counter by contact). The deliverables
 stand in the satchel on the rear of the base, out of the arm's reach, so at the desk the robot
 turns its back to her and she takes one (her side: the world's ``hold`` weld for now, issue 13)
-and lays it in her in-box. Two kinds of off-stage bookkeeping remain teleports, and the world
-counts them (``teleports`` in the summary): the Inventory restocks the satchel after each
-drop-off, and completed work appears in the worker's hand when the robot comes for it.
+and lays it in her in-box. After a drop-off the robot backs its satchel up to the counter and
+the Inventory's clerk (:mod:`hri_sim.cell.clerk`, its own actuated hand) stands a stock item
+in it: no pose write. A drop-off try succeeds (S) when the wrist force shows contact at the
+counter's height while the gripper still holds the item: a mislocalized counter, an item
+left where the robot places (a cluttered counter) or an item that slipped out of the grasp
+make it fail, by physics. Off-stage bookkeeping that remains is counted (``teleports`` in the
+summary): completed work appears in the worker's hand when the robot comes for it.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from hri_sim.cell.clerk import dock_point
 from hri_sim.cell.primitives import (
     CARRY,
     GRIPPER_CLOSED,
@@ -154,6 +159,41 @@ point and the item reaches 0.06 m either side of the hand: from 0.26 m on, the i
 in front of the counter (no contact); at 0.25 m its edge may catch the counter's."""
 
 
+DISTURBANCES = ("mislocalize", "clutter", "slip")
+"""What a disturbed drop-off try meets (the scenario's ``[dropoff] disturbances``)."""
+SLIP_SQUEEZE = (0.005, 0.03)
+"""Range (rad, uniform) of a relaxed grip: the gripper's target moves to this much inside the
+fingers' measured angle, so the squeeze falls from its 1 N m to 20 N m/rad x squeeze
+(0.1..0.6 N m). Measured on the 0.5 kg box lowered at 4 cm/s: 0.01 rad drops it, 0.02 holds
+it after a 1 cm slide, 0.04 holds it; whether it slips out is physics."""
+RETRY_SHIFT = 0.2
+"""A retry puts the item down this far (m, along the counter) from the previous try's spot."""
+CLUTTER_MARGIN = 0.05
+"""Contact felt more than this (m) above the counter's height is on something else (¬S)."""
+RESTOCK_WAIT = 8.0
+"""Longest wait (s) with the satchel presented to the clerk."""
+TURN_CLEARANCE = 0.06
+"""How far (m) the base drives away from the docking point before it may turn: the satchel's
+corners (0.29 m from the base centre) then clear the counter's edge."""
+
+
+@dataclass
+class WaitFor:
+    """Holds the base still until `done()` or `timeout` seconds (then succeeds anyway)."""
+
+    name: str
+    world: Any
+    done: Callable[[], bool]
+    timeout: float
+    _elapsed: float = 0.0
+
+    def tick(self, dt: float) -> Status:
+        """Checks the condition."""
+        self.world.robot.set_base_velocity(0.0, 0.0, 0.0)
+        self._elapsed += dt
+        return SUCCEEDED if self.done() or self._elapsed >= self.timeout else RUNNING
+
+
 class Skills:
     """The skill library of the executive, bound to one world.
 
@@ -166,13 +206,18 @@ class Skills:
         on_deliver: Called when a deliverable is handed over (the backlog's refill).
         rng: Draws the disturbances of disturbed drop-off tries (the episode's drop-off
             generator; default: a fixed seed).
+        disturbances: What a disturbed try meets, drawn per try (`DISTURBANCES`).
+        on_clutter: Asks the Inventory's clerk to set an item down at (x, y) on the counter
+            (a ``clutter`` disturbance; the episode wires it to ``Clerk.request_clutter``).
     """
 
     def __init__(self, world: Any, laser_xy: Callable[[], np.ndarray],
                  work_items: Sequence[str], deliverables: Sequence[str],
                  emit: Callable[[str, str, str], None],
                  on_deliver: Callable[[], None] = lambda: None,
-                 rng: np.random.Generator | None = None) -> None:
+                 rng: np.random.Generator | None = None,
+                 disturbances: Sequence[str] = ("mislocalize",),
+                 on_clutter: Callable[[np.ndarray], None] = lambda xy: None) -> None:
         self.world = world
         self.on_deliver = on_deliver
         self.laser_xy = laser_xy
@@ -180,7 +225,15 @@ class Skills:
         self.deliverables = tuple(deliverables)
         self.emit = emit
         self.rng = rng if rng is not None else np.random.default_rng(0)
+        unknown = sorted(set(disturbances) - set(DISTURBANCES))
+        if unknown or not disturbances:
+            raise ValueError(f"disturbances must be some of {DISTURBANCES}, got {disturbances}")
+        self.disturbances = tuple(disturbances)
+        self.on_clutter = on_clutter
+        self.disturbance_log: list[tuple[float, str]] = []
         self._lower: LowerUntilContact | None = None
+        self._placed = False
+        self._tries = 0  # drop-off tries since the last release
         self._worker_away = False
         self.counts = {"deliveries": 0, "pickups": 0, "dropoffs": 0}
         self.stations = _stations_of(world)
@@ -229,17 +282,36 @@ class Skills:
         swings out (a low or near arm would ram the cabinet), brings the item over its
         perceived drop point and lowers it until the wrist force shows contact. Success is
         that contact (:attr:`dropoff_contact`); lowered to the lowest safe height without it,
-        the try fails (¬S), decided by physics. With `disturbed` the counter is mislocalized:
-        the perceived drop point lies `PLACEMENT_ERROR` (drawn from the skills' generator)
-        toward the robot, so the item may come down over the counter's front edge or in
-        front of it; what happens then (contact, a tilt off the edge, nothing) is physics.
+        the try fails (¬S), decided by physics; so does contact felt with an empty gripper
+        (the item slipped out) or well above the counter's height (something lies there). A
+        retry puts the item down `RETRY_SHIFT` along the counter from the last spot. With
+        `disturbed` the try meets one of the scenario's `disturbances`: ``mislocalize`` (the
+        perceived drop point lies `PLACEMENT_ERROR` toward the robot, so the item may come
+        down over the counter's front edge or in front of it), ``clutter`` (the clerk is asked
+        to set an item down at the drop point; whether it is there in time is its own
+        schedule) or ``slip`` (the grip relaxes to `SLIP_SQUEEZE` before the descent). What
+        happens then (contact, a tilt off the edge, a slip, nothing) is physics.
         """
         world = self.world
         x0, y0 = self._station(0)
         drop = self._drop_point()
+        drop[1] += RETRY_SHIFT * self._tries  # a retry puts the item down beside the last spot
+        self._tries += 1
+        kind = None
         if disturbed:
+            kind = self.disturbances[0] if len(self.disturbances) == 1 else str(
+                self.rng.choice(self.disturbances))
+            self.disturbance_log.append((round(world.time, 3), kind))
+        if kind == "mislocalize":
             lo, hi = PLACEMENT_ERROR
             drop[0] += float(self.rng.uniform(lo, hi))  # the counter lies on -x: toward +x
+        elif kind == "clutter":
+            self.on_clutter(drop[:2].copy())
+        squeeze = float(self.rng.uniform(*SLIP_SQUEEZE)) if kind == "slip" else 0.0
+
+        def weaken() -> None:  # the grip relaxes (a worn or badly seated grasp)
+            if kind == "slip":  # closing is toward GRIPPER_CLOSED (negative)
+                world.robot.set_gripper(world.robot.gripper_opening() - squeeze)
         held = world.holding()
         half = WORK_ITEM_HALF_HEIGHT
         if held is not None:
@@ -248,7 +320,24 @@ class Skills:
         floor = float(drop[2] + half - 0.03)
         lower = LowerUntilContact("lower_until_contact", world, lambda: floor)
         self._lower = lower
+        self._placed = False
+        expected = float(drop[2] + half)  # hand height when the item's bottom meets the top
         raised: dict[str, float] = {}
+
+        def judge() -> None:
+            """S: the wrist force felt contact, at the counter's height, with the item held."""
+            z = float(world.robot.hand_position()[2])
+            holds = world.holding() is not None
+            high = z > expected + CLUTTER_MARGIN
+            self._placed = lower.contact and holds and not high
+            if holds and kind == "slip":
+                world.robot.set_gripper(GRIPPER_CLOSED)  # held on: full grip again
+            if lower.contact and not holds:
+                self.emit("dropoff", "the wrist force shows contact but the gripper is empty "
+                          "(the item slipped)", "warn")
+            elif lower.contact and high:
+                self.emit("dropoff", f"contact {z - expected:.2f} m above the counter: "
+                          "something is in the way (a cluttered counter)", "warn")
 
         def raise_lift() -> None:  # the lift rises (posture kept) while the base makes room
             raised.update({**world.robot.arm_joint_positions(), "arm_lift_joint": COUNTER_LIFT})
@@ -261,19 +350,27 @@ class Skills:
             ArmTo("raised", world, raised),
             ArmTo("reach_out", world, {**REACH, "arm_lift_joint": COUNTER_LIFT}),
             ServoHand("reach_counter", world, lambda: above, FACE_COUNTER_YAW),
+            Call("grip", weaken),
             lower,
+            Call("judge", judge),
         ])
 
     def dropoff_contact(self) -> bool:
-        """Whether the last drop-off try sensed the counter (the wrist force's verdict)."""
-        return self._lower is not None and self._lower.contact
+        """Whether the last drop-off try placed the item: the wrist force sensed contact at
+        the counter's height while the gripper still held the item (the robot's verdict)."""
+        return self._lower is not None and self._placed
 
     def release_on_counter(self) -> Skill:
-        """Opens the hand on the counter (the item stays), lifts clear and gets ready."""
+        """Opens the hand on the counter (the item stays), lifts clear, has the satchel restocked.
+
+        After the release the arm retracts and stows, and the robot presents its satchel to
+        the Inventory's clerk (:meth:`restock`) before it gets ready.
+        """
         world = self.world
 
         def release() -> None:
             name = world.release()
+            self._tries = 0
             if name is not None:
                 self.counts["dropoffs"] += 1
                 self.emit("dropoff", f"{name} released on the counter", "info")
@@ -282,10 +379,12 @@ class Skills:
             Call("release", release),
             Call("open", lambda: world.robot.set_gripper(1.0)),
             Pause("let_go", world, 0.4),
-            Call("restock", self.restock),
             ServoHand("retract", world, _fixed(world.robot.hand_position, (0.3, 0.0, 0.08)),
                       FACE_COUNTER_YAW, tol=0.03, timeout=4.0),
-            ArmTo("stow", world, dict(STOW)),
+            # the arm folds while the base turns its satchel to the counter (the hand, clear
+            # of the counter's edge, swings away from it)
+            Call("stow", lambda: world.robot.set_arm_targets(dict(STOW))),
+            self.restock(),
         ])
 
     def _worker_item(self) -> str | None:
@@ -351,7 +450,8 @@ class Skills:
         ])
 
     def _tray_item(self) -> str | None:
-        for name in self.deliverables:
+        """An item in the satchel (found by place: whatever its name, it is a deliverable)."""
+        for name in self.world.items():
             if self.world.in_satchel(name):
                 return name
         return None
@@ -390,12 +490,53 @@ class Skills:
             Turn("face_corridor", world, READY_YAW),
         ])
 
-    def restock(self) -> None:
-        """Bookkeeping at the Inventory: deliverables not in the satchel are put back in it."""
+    def restock(self) -> Skill:
+        """Presents the satchel to the Inventory's clerk, who loads a stock item into it.
+
+        The satchel is on the rear of the base: the robot turns its back to the counter (by
+        way of facing the corridor, so the head keeps the workstation in view) and backs up
+        until the satchel's rear wall is `hri_sim.cell.clerk.DOCK_GAP` short of the counter's
+        edge, waits (`RESTOCK_WAIT` at most) until one more item stands in the satchel and the
+        clerk's hand is clear of it, and drives forward until it may turn. The clerk keeps its
+        own schedule: a slow clerk leaves the satchel as it was (an event, and later a delivery
+        without a deliverable: the world's fault, seen by the monitors).
+        """
         world = self.world
-        for name in self.deliverables:
-            if not (world.item_welds(name) or world.in_satchel(name) or world.holding() == name):
-                world.place_item_in_tray(name)
+        _, y0 = self._station(0)
+        dock = dock_point(world, y0)
+        before: list[int] = []
+
+        def count() -> int:
+            return sum(1 for n in world.items() if world.in_satchel(n))
+
+        def loaded() -> bool:
+            if not before:
+                before.append(count())
+            grip = world.clerk_grip_position()
+            pos, _ = world.satchel_frame()
+            clear = grip[2] > pos[2] + 0.3 or float(np.linalg.norm(grip[:2] - pos[:2])) > 0.25
+            return count() > before[0] and clear
+
+        def report() -> None:
+            if before and count() > before[0]:
+                self.counts["restocks"] = self.counts.get("restocks", 0) + 1
+                self.emit("restock", "the clerk loaded the satchel", "info")
+            else:
+                self.emit("restock", "the satchel was not loaded (the clerk was not ready)",
+                          "warn")
+
+        return Seq("restock", [
+            # via READY_YAW: the head's pan range lets it keep the workstation in view that way
+            Turn("face_corridor", world, READY_YAW),
+            Turn("satchel_to_counter", world, FACE_DESK_YAW),
+            DriveTo("present_satchel", world, dock, FACE_DESK_YAW, _no_laser),
+            Call("count", lambda: before.append(count()) if not before else None),
+            WaitFor("clerk_loads", world, loaded, timeout=RESTOCK_WAIT),
+            Call("report", report),
+            # forward until the satchel's corners clear the counter when the base turns
+            DriveTo("clear_counter", world, (dock[0] + TURN_CLEARANCE, y0), FACE_DESK_YAW,
+                    _no_laser),
+        ])
 
     # ---- always-on behaviours ---------------------------------------------------------
 

@@ -23,6 +23,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from hri_sim.cell import robot as robot_mod  # noqa: E402
+from hri_sim.cell.clerk import SATCHEL_CAPACITY  # noqa: E402
 from hri_sim.cell.geometry import (  # noqa: E402, F401  (re-exported for the recorder)
     BodyInfo,
     GeomShape,
@@ -113,7 +114,8 @@ class World(ItemsMixin):
 
         The robot is in its home pose at station 0 facing the workstation (+x); people wait
         off the corridor; the worker sits at the desk holding the first work item; further
-        work items lie on the counter; the deliverables are in the robot's tray.
+        work items lie on the counter; the first two deliverables are in the robot's tray,
+        further ones on the Inventory's stock shelf.
         """
         m, d = self.model, self.data
         self._resetting = True
@@ -137,8 +139,11 @@ class World(ItemsMixin):
         self.place_item_in_worker_hand(first)
         for k, name in enumerate(rest):
             self.place_item_on_counter(name, slot=k)
-        for name in self.layout.deliverables:
-            self.place_item_in_tray(name)
+        for k, name in enumerate(self.layout.deliverables):
+            if k < SATCHEL_CAPACITY:
+                self.place_item_in_tray(name)
+            else:  # the rest wait on the Inventory's stock shelf
+                self.place_item_on_stock(name, slot=k - SATCHEL_CAPACITY)
         mujoco.mj_forward(m, d)
         self.robot.sync_commands()
         self._resetting = False
@@ -181,6 +186,10 @@ class World(ItemsMixin):
             self.robot.record_limits()
             self.update_held()
             n -= k
+        # Derived positions (xpos, site_xpos) follow the state now: whoever reads them next
+        # (skills, the clerk, an observer) sees the same values, so observers that ask
+        # kinematic queries cannot change the episode.
+        mujoco.mj_kinematics(self.model, self.data)
 
     def forward(self) -> None:
         """Recomputes derived quantities (positions, sensors) without advancing time."""

@@ -42,7 +42,8 @@ Observers (the recorder is one; every callback is optional):
   (``"strategy"``, ``"naive"``, ``"recovered"`` (the strategy's answer to a broken assumption,
   back into its winning region), ``"fallback"`` or ``"agent"`` for dm_env agents).
 * ``on_event(kind, text, level)``: ``kind`` in ``action``, ``skill``, ``dropoff``, ``pickup``,
-  ``delivery``, ``worker``, ``people``, ``executive``, ``monitor``, ``controller``; ``level`` in
+  ``delivery``, ``restock``, ``items``, ``worker``, ``people``, ``executive``, ``monitor``,
+  ``controller``; ``level`` in
   ``debug``, ``info``, ``warn``, ``error``.
 * ``on_perception(t, name, frame)``: every head-camera frame the detector used (``name``
   ``"cells"`` or ``"worker"``; ``frame`` a :class:`~hri_sim.cell.perception.CameraFrame`).
@@ -71,6 +72,7 @@ import numpy as np
 
 from hri_sim.cell import propositions
 from hri_sim.cell.backlog import BacklogParams, BacklogState
+from hri_sim.cell.clerk import Clerk
 from hri_sim.cell.executive import Executive, StepPlan
 from hri_sim.cell.humans import GAIT_SPEED, WorkerFigure, WorkerSchedule, WorkerState
 from hri_sim.cell.perception import PerceptionStats, Sensors, WorkerZone
@@ -101,6 +103,9 @@ __all__ = [
 
 # --------------------------------------------------------------------------- the episode
 
+ITEM_CHECK_TICKS = 5
+"""Control ticks between two looks at where every item is (the drop ledger)."""
+
 
 class Episode:
     """One episode, steppable one spec step at a time.
@@ -129,7 +134,7 @@ class Episode:
         self.timing = timing
         self.params = scenario.game
         rng = np.random.default_rng(self.seed)
-        r_init, r_people, r_breaks, r_backlog, r_dropoff, r_perception = rng.spawn(6)
+        r_init, r_people, r_breaks, r_backlog, r_dropoff, r_perception, r_clerk = rng.spawn(7)
         self.world = World(scenario.cell, timestep=timing.physics_dt)
         self.substeps = timing.substeps
         self.observer_every = max(1, round(timing.observer_dt / timing.control_dt))
@@ -157,6 +162,7 @@ class Episode:
         self.worker_figure = WorkerFigure(scenario.cell.worker_xy,
                                           speed=float(r_init.uniform(glo, ghi)))
         self.people = People(scenario, self.world, r_people, self._emit)
+        self.clerk = Clerk(self.world, r_clerk, scenario.clerk)
         self.boxes = propositions.CellBoxes.from_stations(
             [self.world.station_xy(j) for j in range(self.params.positions + 1)],
             half_width=scenario.cell.corridor_half_width)
@@ -169,7 +175,8 @@ class Episode:
             tuple(f"O{j}" for j in range(1, self.params.positions)))
         self.skills = Skills(self.world, self.sensors.laser_xy, scenario.cell.work_items,
                              scenario.cell.deliverables, self._emit, on_deliver=self.deliver,
-                             rng=r_dropoff)
+                             rng=r_dropoff, disturbances=scenario.dropoff.disturbances,
+                             on_clutter=self.clerk.request_clutter)
         self.executive = Executive(
             self.skills, positions=self.params.positions, t_d=timing.t_d,
             move_decrease=self.params.move_decrease, dropoff_timeout=timing.dropoff_timeout,
@@ -188,6 +195,9 @@ class Episode:
         self.worker_away = 0.0
         self._worker_present = True
         self._put_down: list[str] = []
+        self.item_drops: list[dict[str, Any]] = []
+        self._item_places: dict[str, str] = {}
+        self._item_seen: dict[str, str] = {}  # last place other than floor/elsewhere
         self._pending_inputs: dict[str, int | bool] | None = None
         self._pending_result: Any = None
 
@@ -315,6 +325,9 @@ class Episode:
         if not present:
             self.worker_away += dt
         self.people.tick(dt)
+        self.clerk.tick(dt)
+        if self.ticks % ITEM_CHECK_TICKS == 0:
+            self._check_items()
         result = self.executive.result
         frozen = result is not None and result.plan.backlog_frozen and stepping
         self.backlog = self.backlog_params.step(
@@ -328,6 +341,20 @@ class Episode:
         if (hooks.on_physics or hooks.on_backlog) and self.ticks % self.observer_every == 0:
             hooks.physics(self.world, self.world.time)
             self._send_backlog()
+
+    def _check_items(self) -> None:
+        """Where every item is (a ledger): an item that reaches the floor is reported."""
+        places = self.world.item_places()
+        for name, place in places.items():
+            before = self._item_places.get(name)
+            if place == "floor" and before not in (None, "floor"):
+                drop = {"time": round(self.world.time, 3), "item": name,
+                        "from": self._item_seen.get(name, before)}
+                self.item_drops.append(drop)
+                self._emit("items", f"{name} fell to the floor (last {drop['from']})", "warn")
+            if place not in ("floor", "elsewhere"):
+                self._item_seen[name] = place
+        self._item_places = places
 
     def _worker_leaves_or_returns(self, present: bool) -> None:
         """The worker leaves (putting her completed work down) or returns (picking it up)."""
@@ -396,6 +423,9 @@ class Episode:
             max_actuator_force_ratio=round(self.world.robot.max_force_ratio, 6),
             teleports=self.world.teleports,
             items=self.world.item_places(),
+            item_drops=tuple(self.item_drops),
+            dropoff_disturbances=tuple({"time": t, "kind": k}
+                                       for t, k in self.skills.disturbance_log),
             trace=tuple(r.to_dict() for r in self.records),
         )
 

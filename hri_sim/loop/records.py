@@ -81,8 +81,12 @@ class EpisodeSummary:
             its yaw rate), sampled at the control rate. At most 1.0.
         max_actuator_force_ratio: Max of |actuator force| / its force limit. At most 1.0.
         teleports: Item pose writes after reset (nothing but physics should move an item).
-        items: Where each item ended (``World.item_places``: gripper, satchel, worker_hand,
-            counter, desk, floor, elsewhere).
+        items: Where each item ended (``World.item_places``: gripper, worker_hand,
+            clerk_hand, satchel, counter, stock, desk, floor, elsewhere).
+        item_drops: Every time an item came to the floor: ``{time, item, from}`` (from: its
+            last place before, e.g. ``gripper`` for a slip while carrying).
+        dropoff_disturbances: Every disturbed drop-off try: ``{time, kind}`` (kind from the
+            scenario's ``[dropoff] disturbances``: mislocalize, clutter, slip).
         trace: Every spec step (``SpecStepRecord.to_dict()``).
     """
 
@@ -114,6 +118,8 @@ class EpisodeSummary:
     max_actuator_force_ratio: float = 0.0
     teleports: int = 0
     items: dict[str, str] = field(default_factory=dict)
+    item_drops: tuple[dict[str, Any], ...] = ()
+    dropoff_disturbances: tuple[dict[str, Any], ...] = ()
     trace: tuple[dict[str, Any], ...] = field(default=(), repr=False)
 
     def to_dict(self, *, trace: bool = True) -> dict[str, Any]:
@@ -121,6 +127,8 @@ class EpisodeSummary:
         out = asdict(self)
         out["guarantee_violations"] = list(self.guarantee_violations)
         out["assumption_violations"] = list(self.assumption_violations)
+        out["item_drops"] = list(self.item_drops)
+        out["dropoff_disturbances"] = list(self.dropoff_disturbances)
         out["trace"] = list(self.trace) if trace else []
         return out
 

@@ -26,8 +26,9 @@ from_mapping`); the other tables are defined here.
     ``camera_height`` (see ``hri_sim.cell.perception.PerceptionParams``).
 ``[dropoff]``
     ``fail_tries`` (1-based indices of first drop-off tries, counted over the episode, that
-    fail: the place misses the counter and the try times out) and ``failure_prob`` (each first
-    try fails at random with this probability).
+    are disturbed), ``failure_prob`` (each first try is disturbed at random with this
+    probability) and ``disturbances`` (what a disturbed try meets, drawn per try:
+    ``mislocalize`` (default), ``clutter``, ``slip``); physics decides whether it fails.
 ``[timing]``
     ``t_d`` (seconds per spec wait step, 10), ``control_dt`` (0.1 s), ``physics_dt`` (0.002 s),
     ``dropoff_timeout`` (35 s), ``head_check_period`` (5 s), ``observer_dt`` (0.05 s).
@@ -37,6 +38,12 @@ from_mapping`); the other tables are defined here.
     sets off toward a person's cell, the person walks into it first and stays: Φd1 broken),
     ``double_failure_prob`` (the second drop-off try fails as well: Φd4 broken),
     ``worker_speedup`` (the worker works this many times faster than assumed: Φd6/Φd7).
+``[clerk]``
+    The Inventory clerk's own schedule (``hri_sim.cell.clerk.ClerkParams``): ``delay``
+    (``[lo, hi]`` s of reaction before each job, default ``[1, 3]``), ``speed`` (m/s of its
+    hand, 0.5), ``busy_prob`` (before a job it is busy elsewhere with this probability, 0)
+    and ``busy`` (``[lo, hi]`` s of such an absence, ``[30, 90]``): a slow clerk leaves the
+    counter cluttered and the satchel empty.
 ``[episode]``
     ``duration`` (seconds), ``seed`` (int), ``controller`` (``"synthesized"`` or ``"naive"``),
     ``strategy`` (the synthesized strategy's move preferences, one of
@@ -53,6 +60,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from hri_sim.cell.clerk import ClerkParams
 from hri_sim.cell.humans import GAIT_SPEED
 from hri_sim.cell.layout import CellLayout
 from hri_sim.cell.perception import PerceptionParams
@@ -78,7 +86,7 @@ __all__ = [
 ]
 
 _TABLES = ("cell", "game", "worker", "people", "perception", "dropoff", "timing", "faults",
-           "episode")
+           "episode", "clerk")
 
 
 # --------------------------------------------------------------------------- value checks
@@ -318,10 +326,16 @@ class DropoffConfig:
     Attributes:
         fail_tries: 1-based indices of the episode's first tries that fail.
         failure_prob: Probability that any other first try fails.
+        disturbances: What a failing ("disturbed") try meets, one drawn per try from this list
+            (`hri_sim.cell.skills.DISTURBANCES`): ``mislocalize`` (the counter is perceived
+            0.25-0.40 m off), ``clutter`` (the clerk sets a stock item down where the robot
+            places), ``slip`` (the grip relaxes while lowering). The knob sets the
+            disturbance; whether the try fails is physics.
     """
 
     fail_tries: tuple[int, ...] = ()
     failure_prob: float = 0.0
+    disturbances: tuple[str, ...] = ("mislocalize",)
 
 
 @dataclass(frozen=True)
@@ -422,9 +436,23 @@ class Scenario:
     timing: TimingConfig = field(default_factory=TimingConfig)
     faults: FaultsConfig = field(default_factory=FaultsConfig)
     episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+    clerk: ClerkParams = field(default_factory=ClerkParams)
 
 
 # --------------------------------------------------------------------------- parsing
+
+
+def _clerk(c: _Checker) -> ClerkParams:
+    c.check_keys(("delay", "speed", "busy_prob", "busy"))
+    d = ClerkParams()
+    return ClerkParams(
+        delay=c.number_or_range("delay", d.delay[0], 0.0, 3600.0) if "delay" in c.data
+        else d.delay,
+        speed=c.number("speed", d.speed, 0.05, 1.0),
+        busy_prob=c.number("busy_prob", d.busy_prob, 0.0, 1.0),
+        busy=c.number_or_range("busy", d.busy[0], 0.0, 3600.0) if "busy" in c.data
+        else d.busy,
+    )
 
 
 def _worker(c: _Checker) -> WorkerConfig:
@@ -478,10 +506,17 @@ def _perception(c: _Checker) -> PerceptionParams:
 
 
 def _dropoff(c: _Checker) -> DropoffConfig:
-    c.check_keys(("fail_tries", "failure_prob"))
+    c.check_keys(("fail_tries", "failure_prob", "disturbances"))
+    from hri_sim.cell.skills import DISTURBANCES
+
+    kinds = c.data.get("disturbances", ["mislocalize"])
+    if not isinstance(kinds, list) or not kinds or not all(k in DISTURBANCES for k in kinds):
+        raise c.fail("disturbances", f"expected a non-empty list of {list(DISTURBANCES)}, "
+                     f"got {kinds!r}")
     return DropoffConfig(
         fail_tries=c.int_list("fail_tries", 1),
         failure_prob=c.number("failure_prob", 0.0, 0.0, 1.0),
+        disturbances=tuple(kinds),
     )
 
 
@@ -611,6 +646,7 @@ def loads(text: str, source: str = "<string>") -> Scenario:
         timing=_timing(checker("timing")),
         faults=_faults(checker("faults")),
         episode=_episode(checker("episode")),
+        clerk=_clerk(checker("clerk")),
     )
 
 

@@ -33,8 +33,8 @@ def _tick(world: World, clerk: Clerk, skill: object | None, seconds: float) -> N
 
 
 def test_clerk_clears_the_counter_and_loads_the_docked_satchel_by_physics() -> None:
-    # one deliverable in the satchel (room for one more), work_1 on the counter
-    world = World(CellLayout(deliverables=("deliverable_0",)))
+    # an empty satchel, work_1 (a 4 cm box) on the counter
+    world = World(CellLayout(deliverables=()))
     try:
         clerk = Clerk(world, np.random.default_rng(3), ClerkParams(delay=(0.5, 1.0)))
         skills = Skills(world, lambda: np.zeros((0, 2)), world.layout.work_items,
@@ -50,7 +50,7 @@ def test_clerk_clears_the_counter_and_loads_the_docked_satchel_by_physics() -> N
             seen.add(world.item_place("work_1"))
         assert {"counter", "clerk_hand", "satchel"} <= seen
         _tick(world, clerk, None, 2.0)  # the clerk's hand rises and its job ends
-        assert world.in_satchel("work_1") and world.in_satchel("deliverable_0")
+        assert world.in_satchel("work_1")
         assert _tilt(world, "work_1") < 35.0  # standing (it may lean on its neighbour)
         assert clerk.loaded == 1 and skills.counts.get("restocks") == 1
         assert world.teleports == 0
@@ -58,7 +58,7 @@ def test_clerk_clears_the_counter_and_loads_the_docked_satchel_by_physics() -> N
         # the robot drives off: the item rides along in the satchel, by contact
         _tick(world, clerk, skills.navigate(1), 10.0)
         assert world.robot.base_pose()[0] > 1.0
-        assert world.in_satchel("work_1") and world.in_satchel("deliverable_0")
+        assert world.in_satchel("work_1")
         assert world.teleports == 0
     finally:
         world.close()
@@ -94,6 +94,17 @@ def test_a_slow_clerk_leaves_the_satchel_empty_and_the_robot_goes_on() -> None:
             pytest.fail("the restock never ended")
         assert not world.in_satchel("work_1")
         assert any("not loaded" in e for e in events)
+    finally:
+        world.close()
+
+
+def test_the_clerk_leaves_room_between_items_for_the_workers_pads() -> None:
+    world = World(CellLayout(deliverables=("deliverable_0",)))  # a folder at local x -0.02
+    try:
+        clerk = Clerk(world, np.random.default_rng(0))
+        x = clerk._satchel_slot(0.012)  # a second folder fits beside it, 16 mm apart at least
+        assert x is not None and x - 0.012 - (-0.02 + 0.012) >= 0.016 - 1e-9
+        assert clerk._satchel_slot(0.02) is None  # a 4 cm box does not
     finally:
         world.close()
 

@@ -49,8 +49,9 @@ DOCK_GAP = 0.015
 """The robot stops its satchel's rear wall this far (m) short of the counter's edge."""
 SATCHEL_BACK = 0.265
 """Distance (m) from the base centre to the outside of the satchel's rear wall (robot.xml)."""
-SATCHEL_SLOTS = (-0.02, 0.02)
-"""Satchel-local x (m) of the two places where an item stands in the satchel."""
+SATCHEL_GAP = 0.016
+"""Least gap (m) the clerk leaves between two items in the satchel: the worker's pads reach
+in between (worker.xml)."""
 SATCHEL_INNER = 0.04
 """Satchel-local x (m) of the inner faces of its front and rear walls (robot.xml)."""
 SATCHEL_CAPACITY = 2
@@ -178,6 +179,30 @@ class Clerk:
         """Where the hand waits between jobs: over the stock shelf, out of the robot's reach."""
         c = self.world.stock_position()
         return float(c[0]), float(c[1])
+
+    def _satchel_slot(self, half_w: float) -> float | None:
+        """Satchel-local x at which an item `half_w` thick (half) stands with `SATCHEL_GAP`
+        to the items already there and 4 mm to the walls (the worker's pads need the gap), or
+        None when it does not fit."""
+        w = self.world
+        pos, rot = w.satchel_frame()
+        spans = []
+        for n in self._satchel_items():
+            c, _, _, hw, _ = w.item_box(n)
+            x = float((rot.T @ (c - pos))[0])
+            spans.append((x - hw, x + hw))
+        lo, hi = -SATCHEL_INNER + half_w + 0.004, SATCHEL_INNER - half_w - 0.004
+        best: tuple[float, float] | None = None
+        for x in np.linspace(lo, hi, 33):
+            gap = min((max(a - (x + half_w), (x - half_w) - b) for a, b in spans), default=1.0)
+            if gap >= SATCHEL_GAP and (best is None or gap > best[1] + 1e-9
+                                       or (abs(gap - best[1]) < 1e-9 and abs(x) < abs(best[0]))):
+                best = (float(x), gap)
+        if best is None:
+            return None
+        if not spans:
+            return 0.0 if half_w <= SATCHEL_INNER - 0.004 else None
+        return best[0]
 
     def _robot_arm_away(self, xy: tuple[float, float]) -> bool:
         """The robot's hand is well away from (x, y) or folded low (stowed)."""
@@ -307,11 +332,14 @@ class Clerk:
         yield from self._go(_Move(float(pos[0]), float(pos[1]), hover_z, math.pi / 2, -0.03),
                             abort=lambda: not self.satchel_docked())
         pos, rot = w.satchel_frame()
-        taken = [float((rot.T @ (w.item_position(n) - pos))[0]) for n in self._satchel_items()]
         _, _, _, half_w, _ = w.item_box(item)
-        side = max(SATCHEL_SLOTS, key=lambda s: min((abs(s - t) for t in taken), default=1.0))
-        # its thin side across the satchel, clear of the satchel's wall (inner face at 0.04 m)
-        local_x = math.copysign(min(abs(side), SATCHEL_INNER - half_w - 0.004), side)
+        local_x = self._satchel_slot(half_w)
+        if local_x is None:  # the satchel filled up meanwhile
+            self._note(f"no room for {item} in the satchel: back to the stock")
+            slot = self._free_stock_slot()
+            if slot is not None:
+                yield from self._put(item, *slot, float(w.stock_position()[2]), math.pi / 2)
+            return
         target = pos + rot @ np.array([local_x, 0.0, 0.0])
         yaw = (math.atan2(rot[1, 1], rot[0, 1])) % math.pi  # satchel's y axis: the item's long
         yield from self._go(_Move(float(target[0]), float(target[1]), hover_z, yaw, -0.03))
@@ -395,7 +423,7 @@ class Clerk:
             counter = [n for n in self._counter_items() if self._robot_hand_clear(n)]
             for item in (*self._stock_items(), *counter):
                 _, _, _, half_w, _ = w.item_box(item)
-                if w.item_upright(item) and half_w <= 0.03:
+                if w.item_upright(item) and self._satchel_slot(half_w) is not None:
                     return f"load {item}", self._stage_and_load(item)
         for item in self._counter_items():
             if self._robot_hand_clear(item) and not self._robot_coming_to(item):

@@ -158,7 +158,8 @@ def test_items_are_conserved_over_a_long_episode_and_the_inventory_never_telepor
             assert in_flight[item] <= 2, (k, item, "in the air for more than 2 s")
             assert place in KNOWN | {"elsewhere"} or (place == "floor" and item in dropped), \
                 (k, item, place)
-    inventory = ("restock", "place_item_in_tray", "tick", "_put", "_pick", "_stage_and_load")
+    inventory = ("restock", "place_item_in_tray", "_put", "_pick", "_stage_and_load",
+                 "_clutter", "_put_down_here", "_clear")
     assert not [w for w in ledger.writers if any(k in w for k in inventory)], ledger.writers
     # the satchel was restocked at the Inventory by the clerk, several times
     seen = [p for p in ledger.samples if "clerk_hand" in p.values()]

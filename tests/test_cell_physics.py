@@ -109,5 +109,6 @@ def test_items_are_conserved_and_every_pose_write_is_counted() -> None:
     layout_items = {*layout.work_items, *layout.deliverables}
     assert set(s.items) == layout_items
     assert all(place != "floor" for place in s.items.values()), s.items
-    assert s.items["work_0"] in {"counter", "gripper", "worker_hand"}
+    assert s.items["work_0"] in {"counter", "gripper", "worker_hand", "clerk_hand", "stock",
+                                 "satchel"}
     assert s.joint_limit_ratio <= 1.0 and s.max_actuator_force_ratio <= 1.0

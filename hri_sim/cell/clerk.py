@@ -71,14 +71,15 @@ class ClerkParams:
 
     Attributes:
         delay: Reaction delay (s) before each job, drawn uniformly from [lo, hi].
-        speed: Top speed (m/s) of the hand along each slide.
+        speed: Top speed (m/s) of the hand along each slide (a person's hand carries a light
+            object at about 1 m/s).
         busy_prob: Probability that, before a job, the clerk is busy elsewhere for a time
             drawn from `busy` (a slow clerk: the counter stays cluttered, the satchel empty).
         busy: [lo, hi] seconds of such an absence.
     """
 
     delay: tuple[float, float] = (1.0, 3.0)
-    speed: float = 0.5
+    speed: float = 0.8
     busy_prob: float = 0.0
     busy: tuple[float, float] = (30.0, 90.0)
 

@@ -170,7 +170,7 @@ RETRY_SHIFT = 0.2
 """A retry puts the item down this far (m, along the counter) from the previous try's spot."""
 CLUTTER_MARGIN = 0.05
 """Contact felt more than this (m) above the counter's height is on something else (¬S)."""
-RESTOCK_WAIT = 8.0
+RESTOCK_WAIT = 6.0
 """Longest wait (s) with the satchel presented to the clerk."""
 TURN_CLEARANCE = 0.06
 """How far (m) the base drives away from the docking point before it may turn: the satchel's
@@ -379,7 +379,9 @@ class Skills:
             Call("release", release),
             Call("open", lambda: world.robot.set_gripper(1.0)),
             Pause("let_go", world, 0.4),
-            ServoHand("retract", world, _fixed(world.robot.hand_position, (0.3, 0.0, 0.08)),
+            # back until the hand is 5 cm clear of the counter's edge (the item was put down
+            # 0.20 m behind it), then the arm folds
+            ServoHand("retract", world, _fixed(world.robot.hand_position, (0.25, 0.0, 0.08)),
                       FACE_COUNTER_YAW, tol=0.03, timeout=4.0),
             # the arm folds while the base turns its satchel to the counter (the hand, clear
             # of the counter's edge, swings away from it)
@@ -527,7 +529,7 @@ class Skills:
 
         return Seq("restock", [
             # via READY_YAW: the head's pan range lets it keep the workstation in view that way
-            Turn("face_corridor", world, READY_YAW),
+            Turn("face_corridor", world, READY_YAW, tol=0.15),
             Turn("satchel_to_counter", world, FACE_DESK_YAW),
             DriveTo("present_satchel", world, dock, FACE_DESK_YAW, _no_laser),
             Call("count", lambda: before.append(count()) if not before else None),

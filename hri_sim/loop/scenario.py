@@ -41,7 +41,7 @@ from_mapping`); the other tables are defined here.
 ``[clerk]``
     The Inventory clerk's own schedule (``hri_sim.cell.clerk.ClerkParams``): ``delay``
     (``[lo, hi]`` s of reaction before each job, default ``[1, 3]``), ``speed`` (m/s of its
-    hand, 0.5), ``busy_prob`` (before a job it is busy elsewhere with this probability, 0)
+    hand, 0.8), ``busy_prob`` (before a job it is busy elsewhere with this probability, 0)
     and ``busy`` (``[lo, hi]`` s of such an absence, ``[30, 90]``): a slow clerk leaves the
     counter cluttered and the satchel empty.
 ``[episode]``
@@ -448,7 +448,7 @@ def _clerk(c: _Checker) -> ClerkParams:
     return ClerkParams(
         delay=c.number_or_range("delay", d.delay[0], 0.0, 3600.0) if "delay" in c.data
         else d.delay,
-        speed=c.number("speed", d.speed, 0.05, 1.0),
+        speed=c.number("speed", d.speed, 0.05, 1.5),
         busy_prob=c.number("busy_prob", d.busy_prob, 0.0, 1.0),
         busy=c.number_or_range("busy", d.busy[0], 0.0, 3600.0) if "busy" in c.data
         else d.busy,

@@ -24,6 +24,13 @@ def _tilt(world: World, item: str) -> float:
     return float(np.degrees(np.arccos(min(1.0, abs(world.data.geom_xmat[g][8])))))
 
 
+def _work_on_counter(world: World, item: str = "work_1") -> None:
+    """Set-up: `item` (it starts on her desk) stands on the counter, as after a drop-off."""
+    world.place_item_on_counter(item)
+    world.forward()
+    world.teleports, world.teleport_log = 0, []  # set-up, not a pose write of the episode
+
+
 def _tick(world: World, clerk: Clerk, skill: object | None, seconds: float) -> None:
     for _ in range(round(seconds / 0.1)):
         if skill is not None and skill.tick(0.1) == "succeeded":  # type: ignore[attr-defined]
@@ -35,6 +42,7 @@ def _tick(world: World, clerk: Clerk, skill: object | None, seconds: float) -> N
 def test_clerk_clears_the_counter_and_loads_the_docked_satchel_by_physics() -> None:
     # an empty satchel, work_1 (a 4 cm box) on the counter
     world = World(CellLayout(deliverables=()))
+    _work_on_counter(world)
     try:
         clerk = Clerk(world, np.random.default_rng(3), ClerkParams(delay=(0.5, 1.0)))
         skills = Skills(world, lambda: np.zeros((0, 2)), world.layout.work_items,
@@ -66,6 +74,7 @@ def test_clerk_clears_the_counter_and_loads_the_docked_satchel_by_physics() -> N
 
 def test_clerk_puts_counter_items_on_the_stock_standing() -> None:
     world = World(CellLayout.paper())
+    _work_on_counter(world)
     try:
         clerk = Clerk(world, np.random.default_rng(0))
         _tick(world, clerk, None, 12.0)

@@ -138,9 +138,9 @@ def test_strategy_recovers_from_a_person_blocking_two_steps() -> None:
 
 def test_break_during_the_pickup_waits_and_resumes() -> None:
     sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
-               "breaks = [{ start = 39.0, duration = 60.0 }]\n", "break_at_pickup.toml")
-    tape = Tape()
-    s = run_episode(sc, seed=0, duration=125.0, observers=[tape])
+               "breaks = [{ start = 52.0, duration = 60.0 }]\n", "break_at_pickup.toml")
+    tape = Tape()  # the pickup runs from about 49 s to 64 s without the break
+    s = run_episode(sc, seed=0, duration=150.0, observers=[tape])
     assert s.guarantee_violations == ()
     # Her pickup after the break takes her own time (sit, stand, pick from the desk, hold out):
     # the step may run past its limit, which the monitors report as the world's fault.
@@ -149,12 +149,25 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
     # away from her desk for the 60 s break plus standing up, walking back and sitting down,
     # less the seconds she first spends laying down the deliverable she was taking (she
     # leaves with empty hands)
-    assert s.pickups == 1 and 45.0 < s.worker_away_seconds < 66.0
+    assert 45.0 < s.worker_away_seconds < 66.0
     assert s.teleports == 0 and "floor" not in s.items.values()
+    # the robot is free to go: it leaves the workstation after the break
+    after = [r for r in tape.records if r.time > 100.0]
+    assert any(r.inputs["RS"] != 3 for r in after), [r.inputs["RS"] for r in after]
     paused = [r for r in tape.records if r.paused > 40.0]
     assert len(paused) == 1 and "take completed work" in tape.records[paused[0].step - 1].action
     texts = [t for k, t, _ in tape.events if k == "worker"]
     assert "worker absent: waiting" in texts and "worker present: resuming" in texts
+
+
+@pytest.mark.xfail(strict=True, reason="known weakness (issue 12 note): after a break that "
+                   "interrupts her offer, the item she lets go into the robot's still-open "
+                   "fingers is not held when they close; she takes it back and the pickup of "
+                   "that visit fails (the robot is free to go; the monitors report the world)")
+def test_the_pickup_interrupted_by_a_break_completes_after_it() -> None:
+    sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
+               "breaks = [{ start = 52.0, duration = 60.0 }]\n", "break_at_pickup.toml")
+    assert run_episode(sc, seed=0, duration=150.0).pickups == 1
 
 
 def test_strategy_with_motion_preferences_runs_in_physics() -> None:

@@ -884,15 +884,16 @@ class WorkerHands:
         return max(0.0, _PAD_REACH - (half + 0.007 + _PAD_HALF))
 
     def _grasp(self, item: str, pinch: tuple[float, float, float], dy: float = 0.0,
-               slow: float = 0.3) -> Any:
-        """Above `item` (`dy` m along y from its middle), down to its top edge, pads closing
-        until both touch it (or 1.5 s)."""
+               slow: float = 0.3, dx: float = 0.0) -> Any:
+        """Above `item` (`dx`, `dy` m along x, y from its middle), down to its top edge, pads
+        closing until both touch it (or 1.5 s)."""
         w = self.world
         p = w.item_top(item)  # she aims at its top edge (it may lean in the satchel)
         ready = self._aperture(item, pinch)
-        yield from self._move((p[0], p[1] + dy, p[2] + 0.05), pinch, ready, speed=0.6)
+        yield from self._move((p[0] + dx, p[1] + dy, p[2] + 0.05), pinch, ready, speed=0.6)
         p = w.item_top(item)
-        yield from self._move((p[0], p[1] + dy, p[2] - _TOP_GRIP), pinch, ready, speed=slow)
+        yield from self._move((p[0] + dx, p[1] + dy, p[2] - _TOP_GRIP), pinch, ready,
+                              speed=slow)
         for _ in range(15):
             yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
             if w.worker_holds(item):
@@ -963,7 +964,11 @@ class WorkerHands:
         if self.leaving:
             yield from self._rest()
             return
-        yield from self._grasp(item, pinch)
+        # Her palm (9 cm across, along the item's thin side here) would brush the robot's torso,
+        # which stands just behind the satchel: she pinches the item off-centre, toward her
+        # desk, as far as its thickness allows (4 mm of pad left on its end faces).
+        toward_desk = max(0.0, float(w.item_extent(item)[0]) - 0.004)
+        yield from self._grasp(item, pinch, dx=toward_desk)
         if not w.worker_holds(item):
             self.emit("worker", f"she missed {item} in the satchel", "warn")
             yield from self._hold(0.3, PAD_OPEN)

@@ -118,8 +118,8 @@ class _GraspLazy:
 
     def tick(self, dt: float) -> Status:
         """Delegates to a Grasp of the chosen item."""
-        if self._inner is None:
-            self._inner = Grasp(self.name, self.world, self.chosen[0])
+        if self._inner is None:  # what is between the fingers, else what she held out
+            self._inner = Grasp(self.name, self.world, self.world.holding() or self.chosen[0])
         return self._inner.tick(dt)
 
 
@@ -475,7 +475,10 @@ class Skills:
 
         def at(offset: tuple[float, float, float]) -> Callable[[], np.ndarray]:
             def target() -> np.ndarray:
-                if not chosen:  # nothing offered: stay where the hand is
+                # nothing offered, or an item already between the fingers (she let it go into
+                # the open hand: it rides with the hand, so following it would never end):
+                # stay where the hand is
+                if not chosen or world.holding() is not None:
                     return np.asarray(world.robot.hand_position())
                 # the fingers close GRASP_DEPTH m inside the item's near edge: deeper, the
                 # palm would push a long item (a folder held out edgewise) out of her pinch
@@ -485,9 +488,10 @@ class Skills:
             return target
 
         def picked() -> None:
-            if chosen and world.holding() == chosen[0]:
+            held = world.holding()  # whatever she gave (after a break: maybe another item)
+            if chosen and held is not None:
                 self.counts["pickups"] += 1
-                self.emit("pickup", f"took {chosen[0]} from the worker", "info")
+                self.emit("pickup", f"took {held} from the worker", "info")
             else:
                 what = chosen[0] if chosen else "nothing (she held out no work)"
                 self.emit("pickup", f"could not grasp {what}", "error")

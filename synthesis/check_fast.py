@@ -14,26 +14,35 @@ Algorithm, on the arrays of :class:`MachineArrays`:
    valuations (robotics: states) that ENV_INIT (and SYS_INIT) allow are enumerated and looked
    up in the set of covered ones;
 2. the *legal* edges (ENV_TRANS holds) are found for all edges at once; breadth-first search
-   over them from the initial nodes (``scipy.sparse.csgraph.breadth_first_order`` from a
-   virtual root) gives the reachable nodes; SYS_TRANS is evaluated on their legal edges;
+   over them from the initial nodes (one vectorised layer at a time on int32 CSR arrays)
+   gives the reachable nodes; SYS_TRANS is evaluated on their legal edges;
 3. completeness: per reachable node the number of distinct next inputs among its legal
    successors equals the number of inputs ENV_TRANS allows from its state (counted once per
    distinct value of the variables ENV_TRANS reads in the current state);
 4. liveness: per goal j, the strongly connected components of the reachable legal edges that
    do not satisfy goal j (``connected_components(connection="strong")``); a component with an
    inner edge for every ENV_LIVENESS line is a losing cycle.
+
+Memory: node ids and values are int32 where they fit, the edge lists are not copied when every
+node is reachable and every edge legal (the normal case), and :func:`read_arrays` reads a
+strategy file node by node into these arrays, so a machine of m transitions costs a few tens
+of bytes per transition at the peak, with no per-transition Python object.
 """
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import IO, Any
 
 import numpy as np
 
 from synthesis.assignments import Enumerator
 from synthesis.check import VerifyResult
+from synthesis.errors import StrategyFormatError
 from synthesis.ranges import with_ranges
 from synthesis.spec import (
     SLUGS_HEADER,
@@ -49,9 +58,9 @@ from synthesis.spec import (
     Var,
 )
 from synthesis.spec import Add as AddExpr
-from synthesis.strategy_file import Machine, load_machine
+from synthesis.strategy_file import Machine, _Literal, _Object, _parse_int, load_machine
 
-__all__ = ["MachineArrays", "verify_arrays", "verify_fast"]
+__all__ = ["MachineArrays", "read_arrays", "verify_arrays", "verify_fast"]
 
 Array = np.ndarray
 Columns = Callable[[str, bool], Array]
@@ -89,13 +98,279 @@ class MachineArrays:
         names = tuple(v.name for v in spec.variables)
         values = np.array([[int(s[n]) for n in names] for s in m.states], dtype=np.int64)
         values = values.reshape(len(m.states), len(names))
+        if values.size and -(2**31) <= values.min() and values.max() < 2**31:
+            values = values.astype(np.int32)
         counts = np.fromiter((len(t) for t in m.succ), dtype=np.int64, count=len(m.succ))
         indptr = np.zeros(len(m.succ) + 1, dtype=np.int64)
         np.cumsum(counts, out=indptr[1:])
-        indices = np.fromiter((t for ts in m.succ for t in ts), dtype=np.int64,
+        small = np.int32 if len(m.succ) < 2**31 else np.int64
+        indices = np.fromiter((t for ts in m.succ for t in ts), dtype=small,
                               count=int(indptr[-1]))
-        initial = np.asarray(m.initial, dtype=np.int64)
+        initial = np.asarray(m.initial, dtype=small)
         return MachineArrays(names, values, indptr, indices, initial)
+
+
+# --------------------------------------------------------------------------- streaming read
+
+_WS = re.compile(r"[ \t\n\r]*")
+_UINT = r"(?:0|[1-9][0-9]{0,9})"
+# one node as our writers and Slugs lay it out (any whitespace between tokens): rank, state
+# (a bit list or a flat object of scalars), trans (a list of node ids)
+_FAST_NODE = re.compile(
+    r'\{\s*"rank"\s*:\s*(' + _UINT + r')\s*,\s*"state"\s*:\s*(\[[^\[\]{}"]*\]|\{[^\[\]{}]*\})'
+    r'\s*,\s*"trans"\s*:\s*\[\s*((?:' + _UINT + r'(?:\s*,\s*' + _UINT + r')*)?)\s*\]\s*\}')
+
+
+class _Fallback(Exception):
+    """The streaming reader met something it leaves to the full reader (and its messages)."""
+
+
+class _Growing:
+    """An int32 (or int64) numpy buffer that doubles when full."""
+
+    def __init__(self, dtype: Any = np.int32, size: int = 1 << 12) -> None:
+        self.data = np.empty(size, dtype=dtype)
+        self.n = 0
+
+    def extend(self, x: Array) -> None:
+        k = self.n + x.size
+        if k > self.data.size:
+            grown = np.empty(max(k, 2 * self.data.size), dtype=self.data.dtype)
+            grown[:self.n] = self.data[:self.n]
+            self.data = grown
+        self.data[self.n:k] = x
+        self.n = k
+
+    def array(self) -> Array:
+        return self.data[:self.n].copy()
+
+
+class _Reader:
+    """A JSON text read in chunks, with the strategy reader's JSON hooks."""
+
+    def __init__(self, f: IO[str], chunk: int) -> None:
+        self.f = f
+        self.chunk = chunk
+        self.buf = ""
+        self.pos = 0
+        self.eof = False
+        self.decoder = json.JSONDecoder(parse_int=_parse_int, parse_constant=_Literal,
+                                        object_pairs_hook=_Object.of)
+
+    def more(self) -> None:
+        if self.eof:
+            raise _Fallback("unexpected end of the document")
+        text = self.f.read(max(self.chunk, len(self.buf) - self.pos))
+        if not text:
+            self.eof = True
+        self.buf = self.buf[self.pos:] + text
+        self.pos = 0
+
+    def skip(self) -> None:
+        while True:
+            self.pos = _WS.match(self.buf, self.pos).end()  # type: ignore[union-attr]
+            if self.pos < len(self.buf) or self.eof:
+                return
+            self.more()
+
+    def char(self) -> str:
+        self.skip()
+        if self.pos >= len(self.buf):
+            raise _Fallback("unexpected end of the document")
+        c = self.buf[self.pos]
+        self.pos += 1
+        return c
+
+    def value(self) -> Any:
+        self.skip()
+        while True:
+            try:
+                x, end = self.decoder.raw_decode(self.buf, self.pos)
+            except json.JSONDecodeError:
+                self.more()
+                continue
+            except RecursionError:
+                raise _Fallback("nested too deeply") from None
+            if end < len(self.buf) or self.eof:  # the value is delimited
+                self.pos = end
+                return x
+            self.more()
+
+    def fast_node(self) -> re.Match[str] | None:
+        self.skip()
+        while True:
+            m = _FAST_NODE.match(self.buf, self.pos)
+            if m is not None:
+                self.pos = m.end()
+                return m
+            # not (yet) matched: either the node is incomplete in the buffer or not canonical
+            try:
+                self.decoder.raw_decode(self.buf, self.pos)
+                return None  # complete but not in the canonical layout
+            except json.JSONDecodeError:
+                self.more()
+            except RecursionError:
+                raise _Fallback("nested too deeply") from None
+
+
+def _read_streaming(spec: Spec, f: IO[str], chunk: int
+                    ) -> tuple[MachineArrays, Array, dict[str, Any], int]:
+    """Reads a strategy document node by node into arrays (see :func:`read_arrays`)."""
+    from synthesis.strategy_file import _bit_decoder, _check_variables, _valuation
+
+    r = _Reader(f, chunk)
+    head: dict[str, Any] = {}
+    names = tuple(v.name for v in spec.variables)
+    values = _Growing(np.int64)
+    ranks = _Growing(np.int32)
+    indices = _Growing(np.int32)
+    counts = _Growing(np.int64)
+    if r.char() != "{":
+        raise _Fallback("not an object")
+    c = r.char()
+    while c != "}":
+        r.pos -= 1
+        key = r.value()
+        if not isinstance(key, str) or r.char() != ":" or key in head:
+            raise _Fallback("bad key")
+        if key != "nodes":
+            head[key] = r.value()
+        else:
+            head[key] = None
+            variables = head.get("variables")
+            decode = None
+            if isinstance(variables, list) and variables and all(
+                    isinstance(x, str) for x in variables):
+                decode = _bit_decoder(spec, variables)
+            elif isinstance(variables, list):
+                _check_variables(spec, variables)
+            else:
+                raise _Fallback("no variables before the nodes")
+            if r.char() != "{":
+                raise _Fallback("nodes not an object")
+            k = 0
+            d = r.char()
+            while d != "}":
+                r.pos -= 1
+                node_key = r.value()
+                if node_key != str(k) or r.char() != ":":
+                    raise _Fallback("node ids not in order")
+                path = f"$.nodes.{node_key}"
+                m = r.fast_node()
+                if m is not None:
+                    rank = int(m.group(1))
+                    st = r.decoder.decode(m.group(2))
+                    trans = np.fromstring(m.group(3), dtype=np.int64, sep=",")
+                else:
+                    node = r.value()
+                    if not isinstance(node, Mapping) or getattr(node, "duplicates", ()) or (
+                            set(node) - {"rank", "state", "trans"}) or "state" not in node:
+                        raise _Fallback("bad node")
+                    rank = node.get("rank", 0)
+                    st = node["state"]
+                    t = node.get("trans", [])
+                    if not (isinstance(rank, int) and not isinstance(rank, bool) and rank >= 0
+                            and isinstance(t, list) and all(
+                                isinstance(x, int) and not isinstance(x, bool) for x in t)):
+                        raise _Fallback("bad node")
+                    trans = np.asarray(t, dtype=np.int64)
+                state = (decode(st, f"{path}.state") if decode is not None
+                         else _valuation(spec, spec.variables, st, f"{path}.state"))
+                values.extend(np.fromiter((int(state[n]) for n in names), dtype=np.int64,
+                                          count=len(names)))
+                ranks.extend(np.asarray([rank], dtype=np.int64))
+                if trans.size and (trans.min() < 0 or trans.max() >= 2**31 - 1):
+                    raise _Fallback("node id out of range")
+                indices.extend(trans)
+                counts.extend(np.asarray([trans.size]))
+                k += 1
+                d = r.char()
+                if d == ",":
+                    d = r.char()  # the next key's quote: the loop steps back onto it
+                    if d == "}":
+                        raise _Fallback("trailing comma")
+                    continue
+                if d != "}":
+                    raise _Fallback("bad separator")
+        c = r.char()
+        if c == ",":
+            c = r.char()
+            if c == "}":
+                raise _Fallback("trailing comma")
+            continue
+        if c != "}":
+            raise _Fallback("bad separator")
+    r.skip()
+    if r.pos != len(r.buf) or not r.eof and r.f.read(1):
+        raise _Fallback("text after the document")
+    n = ranks.n
+    vals = values.array().reshape(n, len(names))
+    lo, hi = (int(vals.min()), int(vals.max())) if vals.size else (0, 0)
+    if -(2**31) <= lo and hi < 2**31:
+        vals = vals.astype(np.int32)
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts.array(), out=indptr[1:])
+    return (MachineArrays(names, vals, indptr, indices.array(), np.empty(0, dtype=np.int32)),
+            ranks.array(), head, n)
+
+
+def read_arrays(spec: Spec, path: str | Path, *, chunk: int = 1 << 20
+                ) -> tuple[MachineArrays, int]:
+    """Reads a strategy file (our JSON or Slugs') into arrays, streaming.
+
+    The text is read in chunks of `chunk` characters and each node goes straight into int32
+    arrays: no document, node objects or per-transition Python objects are kept (a node's
+    ``trans`` list in the layout our writers and Slugs use is parsed by numpy; other layouts
+    through the JSON decoder, one node at a time). The header is checked like
+    :func:`synthesis.strategy_file.load_machine` does; whatever the streaming reader does not
+    accept as written (another key order, a bad value, a syntax error...) is read again by
+    :func:`synthesis.strategy_file.read_json` and ``load_machine``, so the error messages (JSON
+    path, file:line:col) are theirs.
+
+    Returns:
+        The arrays (``initial`` filled in) and the number of goals (``goals`` key, else the
+        spec's).
+
+    Raises:
+        StrategyFormatError: The file is not a strategy for this spec.
+    """
+    from synthesis.strategy_file import (
+        _STRATEGY_KEYS,
+        _check_header,
+        _id_list,
+        _object,
+        load_machine,
+        read_json,
+    )
+
+    try:
+        with open(path, encoding="utf-8") as f:
+            a, ranks, head, n = _read_streaming(spec, f, chunk)
+        data = _Object(head)
+        _object(data, "$", _STRATEGY_KEYS, "a strategy")
+        _check_header(spec, data)
+        goals = data.get("goals")
+        if goals is not None and a.n_nodes and int(ranks.max()) >= goals:
+            raise _Fallback("rank beyond goals")
+        if a.indices.size and int(a.indices.max()) >= n:
+            raise _Fallback("unknown node")
+        init = data.get("initial")
+        if init is None:
+            table = _Table(a, np.arange(n), booleans=_booleans(spec))
+            clauses = with_ranges(spec)
+            ok = table.all_hold(clauses["env_init"] + clauses["sys_init"])
+            initial = np.flatnonzero(ok).astype(np.int32)
+        else:
+            initial = np.asarray(_id_list(init, "$.initial", n, "initial"), dtype=np.int32)
+        out = MachineArrays(a.names, a.values, a.indptr, a.indices, initial)
+        return out, (goals if goals is not None else max(1, len(spec.sys_prog)))
+    except (_Fallback, StrategyFormatError, UnicodeDecodeError, OSError, ValueError):
+        pass
+    data = read_json(path)
+    m = load_machine(spec, data)
+    goals = data.get("goals") if isinstance(data, Mapping) else None
+    return MachineArrays.of_machine(spec, m), (goals if goals is not None
+                                               else max(1, len(spec.sys_prog)))
 
 
 # --------------------------------------------------------------------------- formulas on arrays
@@ -247,18 +522,31 @@ def _check_initial(spec: Spec, clauses: Mapping[str, tuple[Clause, ...]], a: Mac
 
 
 def _reachable(a: MachineArrays, starts: Array, src: Array, dst: Array) -> Array:
-    """Nodes reachable from `starts` along the edges src -> dst (sorted ids)."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import breadth_first_order
+    """Nodes reachable from `starts` along the edges src -> dst (sorted ids; src sorted).
 
+    Breadth-first search one layer at a time on a CSR copy of the edges (int32 ids): memory is
+    the edge list plus the current layer's successors, with no graph library conversion.
+    """
     n = a.n_nodes
-    root = n  # a virtual node with an edge to every start
-    rows = np.concatenate([src, np.full(starts.size, root, dtype=np.int64)])
-    cols = np.concatenate([dst, starts.astype(np.int64)])
-    graph = csr_matrix((np.ones(rows.size, dtype=np.int8), (rows, cols)), shape=(n + 1, n + 1))
-    order = breadth_first_order(graph, root, directed=True, return_predecessors=False)
-    order = np.asarray(order)
-    return np.sort(order[order != root])
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
+    seen = np.zeros(n, dtype=bool)
+    frontier = _unique(starts.astype(np.int64))
+    seen[frontier] = True
+    while frontier.size:
+        lo = indptr[frontier]
+        cnt = indptr[frontier + 1] - lo
+        total = int(cnt.sum())
+        if total == 0:
+            break
+        offs = np.repeat(lo - (np.cumsum(cnt) - cnt), cnt)
+        offs += np.arange(total, dtype=np.int64)
+        nxt = dst[offs]
+        del offs
+        nxt = nxt[~seen[nxt]]
+        frontier = _unique(nxt.astype(np.int64))
+        seen[frontier] = True
+    return np.flatnonzero(seen)
 
 
 def _input_keys(spec: Spec, a: MachineArrays, rows: Array) -> Array:
@@ -280,10 +568,20 @@ def _check_complete(spec: Spec, clauses: Mapping[str, tuple[Clause, ...]], a: Ma
     env_t = clauses["env_safety"]
     enum = Enumerator(spec.env_vars, env_t, primed=True)
     # distinct legal next inputs per reachable node
-    ls, ld = src[legal], dst[legal]
-    keys = _input_keys(spec, a, ld)
-    n_keys = int(np.max(keys)) + 1 if keys.size else 1
-    if n_keys <= (1 << 62) // max(a.n_nodes, 1):
+    ls, ld = (src, dst) if legal.all() else (src[legal], dst[legal])
+    node_keys = _input_keys(spec, a, np.arange(a.n_nodes))  # one key per node, not per edge
+    n_keys = int(np.max(node_keys)) + 1 if node_keys.size else 1
+    keys = node_keys[ld]
+    if n_keys * max(a.n_nodes, 1) < 2**31:  # (source, input) pairs as int32, sorted in place
+        pair = ls.astype(np.int32) * np.int32(n_keys)
+        pair += keys.astype(np.int32)
+        del keys
+        pair.sort()
+        first = np.ones(pair.size, dtype=bool)
+        np.not_equal(pair[1:], pair[:-1], out=first[1:])
+        have = np.bincount(pair[first] // n_keys, minlength=a.n_nodes)
+        del pair, first
+    elif n_keys <= (1 << 62) // max(a.n_nodes, 1):
         pair = _unique(ls.astype(np.int64) * n_keys + keys)
         have = np.bincount(pair // n_keys, minlength=a.n_nodes)
     else:
@@ -335,7 +633,12 @@ def _check_liveness(clauses: Mapping[str, tuple[Clause, ...]], a: MachineArrays,
         s, d = src[keep], dst[keep]
         if s.size == 0:
             continue
-        graph = csr_matrix((np.ones(s.size, dtype=np.int8), (s, d)), shape=(n, n))
+        # CSR built directly (s is sorted): int32 ids and float64 weights, the types csgraph
+        # works in, so it makes no converted copy of the edges
+        indptr = np.zeros(n + 1, dtype=np.int32 if s.size < 2**31 else np.int64)
+        np.cumsum(np.bincount(s, minlength=n), out=indptr[1:])
+        graph = csr_matrix((np.ones(s.size), d.astype(np.int32, copy=False), indptr),
+                           shape=(n, n))
         n_comp, labels = connected_components(graph, directed=True, connection="strong")
         inner = labels[s] == labels[d]
         bad = np.zeros(n_comp, dtype=bool)
@@ -373,13 +676,19 @@ def verify_arrays(spec: Spec, a: MachineArrays, *, robotics: bool = False) -> Ve
     dst_all = a.indices.astype(small, copy=False)
     legal_all = _Table(a, src_all, dst_all, booleans).all_hold(clauses["env_safety"])
     init = a.initial[_Table(a, a.initial, booleans=booleans).all_hold(clauses["env_init"])]
-    reach = _reachable(a, _unique(init), src_all[legal_all], dst_all[legal_all])
-    on = np.zeros(a.n_nodes, dtype=bool)
-    on[reach] = True
-    from_reach = on[src_all]
-    src, dst = src_all[from_reach], dst_all[from_reach]
-    legal = legal_all[from_reach]
-    ls, ld = src[legal], dst[legal]
+    every = bool(legal_all.all())  # a strategy's successors are normally all legal
+    reach = (_reachable(a, init, src_all, dst_all) if every else
+             _reachable(a, init, src_all[legal_all], dst_all[legal_all]))
+    if reach.size == a.n_nodes:  # no copies of the edge lists when all nodes are reachable
+        src, dst, legal = src_all, dst_all, legal_all
+    else:
+        on = np.zeros(a.n_nodes, dtype=bool)
+        on[reach] = True
+        from_reach = on[src_all]
+        src, dst = src_all[from_reach], dst_all[from_reach]
+        legal = legal_all[from_reach]
+        del src_all, dst_all, legal_all, from_reach
+    ls, ld = (src, dst) if every else (src[legal], dst[legal])
     table = _Table(a, ls, ld, booleans)
     ok = table.all_hold(clauses["sys_safety"])
     if not ok.all():
@@ -396,15 +705,20 @@ def verify_arrays(spec: Spec, a: MachineArrays, *, robotics: bool = False) -> Ve
     return VerifyResult(True, f"verified: {reach.size} reachable nodes")
 
 
-def verify_fast(spec: Spec, strategy: Mapping[str, Any] | Machine | MachineArrays, *,
-                robotics: bool = False) -> VerifyResult:
+def verify_fast(spec: Spec, strategy: Mapping[str, Any] | Machine | MachineArrays | str | Path,
+                *, robotics: bool = False) -> VerifyResult:
     """Like :func:`synthesis.check.verify`, vectorised (see the module docstring).
+
+    `strategy` may be a parsed document, a machine, its arrays or a file path (then read
+    streaming by :func:`read_arrays`, holding only the arrays).
 
     Raises:
         synthesis.check.StrategyFormatError: The document is not a strategy for this spec.
     """
     if isinstance(strategy, MachineArrays):
         arrays = strategy
+    elif isinstance(strategy, str | Path):
+        arrays, _ = read_arrays(spec, strategy)
     else:
         m = strategy if isinstance(strategy, Machine) else load_machine(spec, strategy)
         arrays = MachineArrays.of_machine(spec, m)

@@ -7,12 +7,12 @@ directly. :func:`synthesis.strategy.explicit` is the public entry point.
 
 from __future__ import annotations
 
-import itertools
+from array import array
 from collections.abc import Iterator, Sequence
 from typing import Any
 
 from synthesis.encoding import BDD
-from synthesis.explicit import ExplicitStrategy
+from synthesis.explicit import ExplicitStrategy, _typecode
 from synthesis.transducer import Transducer
 
 __all__ = ["MachineWalk", "enumerate_machine"]
@@ -38,44 +38,47 @@ def _initial_states(t: Transducer, all_initial: bool) -> list[dict[str, bool]]:
     return out
 
 
-def _minterms(bdd: Any, u: BDD, order: Sequence[str], care: set[str]
-              ) -> Iterator[tuple[bool, ...]]:
-    """Satisfying assignments of `u` over the bits `order`, as tuples in that order.
+def _minterm_codes(bdd: Any, u: BDD, order: Sequence[str], care: set[str]) -> Iterator[int]:
+    """Satisfying assignments of `u` over the bits `order`, each packed into an integer.
 
-    With CUDD the BDD is walked directly (complement edges handled), expanding the don't-care
-    bits of each cube; other backends use ``pick_iter``.
+    Bit k of a code is the value of ``order[k]``. With CUDD the BDD is walked directly
+    (complement edges handled), expanding the don't-care bits of each cube; other backends use
+    ``pick_iter``. The order of the codes is that of the walk (low branch first, then the
+    don't-care bits counted up with the first free bit varying slowest).
     """
     if type(bdd).__module__ != "dd.cudd":
         for a in bdd.pick_iter(u, care_vars=care):
-            yield tuple([a[b] for b in order])
+            yield sum(1 << k for k, b in enumerate(order) if a[b])
         return
     pos = {b: k for k, b in enumerate(order)}
+    full = (1 << len(order)) - 1
     true, false = bdd.true, bdd.false
-    stack: list[tuple[Any, dict[str, bool]]] = [(u, {})]
+    # a cube is (BDD, bits fixed to 1, bits fixed at all)
+    stack: list[tuple[Any, int, int]] = [(u, 0, 0)]
     while stack:
-        f, cube = stack.pop()
+        f, ones, fixed = stack.pop()
         if f == false:
             continue
         if f != true:
             lo, hi = f.low, f.high
             if f.negated:
                 lo, hi = ~lo, ~hi
-            stack.append((hi, {**cube, f.var: True}))
-            stack.append((lo, {**cube, f.var: False}))
+            bit = 1 << pos[f.var]
+            stack.append((hi, ones | bit, fixed | bit))
+            stack.append((lo, ones, fixed | bit))
             continue
-        base: list[bool] = [False] * len(order)
-        free = [k for k in range(len(order))]
-        for name, value in cube.items():
-            k = pos[name]
-            base[k] = value
-            free.remove(k)
+        free = full & ~fixed
         if not free:
-            yield tuple(base)
+            yield ones
             continue
-        for combo in itertools.product((False, True), repeat=len(free)):
-            for k, value in zip(free, combo, strict=True):
-                base[k] = value
-            yield tuple(base)
+        bits = [1 << k for k in range(len(order)) if free >> k & 1]
+        bits.reverse()  # the first free bit is the most significant digit of the count
+        for combo in range(1 << len(bits)):
+            code = ones
+            for m, bit in enumerate(bits):
+                if combo >> m & 1:
+                    code |= bit
+            yield code
 
 
 class MachineWalk:
@@ -83,8 +86,10 @@ class MachineWalk:
 
     ``initial`` lists the initial node ids; iterating yields ``(id, values, rank, successors)``
     for ids 0, 1, 2, ... each once its successors are known, so a writer can emit it and drop
-    it: only the node table (a bit tuple and a goal index per node, for deduplication) stays in
-    memory, never the transitions (see :func:`synthesis.explicit.write_stream`).
+    it: only the node table stays in memory, never the transitions (see
+    :func:`synthesis.explicit.write_stream`). The node table is one integer per node (the state
+    bits packed, times the number of goals, plus the goal index) in a list and a dict from that
+    integer to the node id: no per-node tuples.
     """
 
     def __init__(self, t: Transducer, all_initial: bool = True) -> None:
@@ -93,59 +98,72 @@ class MachineWalk:
         self.spec = g.spec
         self.robotics = t.robotics
         self._order = tuple(g.state_bits)
-        self._keys: dict[tuple[tuple[bool, ...], int], int] = {}
-        self._states: list[tuple[bool, ...]] = []
-        self._ranks: list[int] = []
-        init = [self._node((tuple(s[b] for b in self._order), 0))
+        self._goals = max(1, t.n_goals)
+        self._ids: dict[int, int] = {}
+        self._keys: list[int] = []
+        order = self._order
+        init = [self._node(sum(1 << k for k, b in enumerate(order) if s[b]) * self._goals)
                 for s in _initial_states(t, all_initial)]
         self.initial: tuple[int, ...] = tuple(dict.fromkeys(init))
 
-    def _node(self, key: tuple[tuple[bool, ...], int]) -> int:
-        idx = self._keys.get(key)
+    def __len__(self) -> int:
+        """Nodes found so far (all of them once the iteration is over)."""
+        return len(self._keys)
+
+    def _node(self, key: int) -> int:
+        idx = self._ids.get(key)
         if idx is None:
-            idx = len(self._states)
-            self._keys[key] = idx
-            self._states.append(key[0])
-            self._ranks.append(key[1])
+            idx = len(self._keys)
+            self._ids[key] = idx
+            self._keys.append(key)
         return idx
 
     def __iter__(self) -> Iterator[tuple[int, dict[str, Any], int, list[int]]]:
         t = self.t
         bdd = t.bdd
         order = self._order
+        goals = self._goals
         primed_order = tuple(b + "'" for b in order)
         care = set(primed_order)
         decode = t.state_coder.decode
+        ids, node = self._ids, self._node
         head = 0
-        while head < len(self._states):
-            j = self._ranks[head]
-            bits = dict(zip(order, self._states[head], strict=True))
+        while head < len(self._keys):
+            code, j = divmod(self._keys[head], goals)
+            bits = {b: bool(code >> k & 1) for k, b in enumerate(order)}
             c1, c23 = t.options(bits, j)
             out: list[int] = []
             for u, jn in ((c1, t.next_goal(j)), (c23, j)):
                 if u == bdd.false:
                     continue
-                for key in _minterms(bdd, u, primed_order, care):
-                    out.append(self._node((key, jn)))
+                for c in _minterm_codes(bdd, u, primed_order, care):
+                    key = c * goals + jn
+                    idx = ids.get(key)
+                    out.append(node(key) if idx is None else idx)
             yield head, decode(bits), j, out
             head += 1
 
 
 def enumerate_machine(t: Transducer, all_initial: bool) -> ExplicitStrategy:
-    """The reachable machine of `t` (see :func:`synthesis.strategy.explicit`), in memory."""
+    """The reachable machine of `t` (see :func:`synthesis.strategy.explicit`), in memory.
+
+    The walk's nodes go straight into the machine's integer arrays (no per-node objects kept).
+    """
     walk = MachineWalk(t, all_initial)
-    values: list[dict[str, Any]] = []
-    ranks: list[int] = []
-    succ: list[tuple[int, ...]] = []
+    spec = walk.spec
+    names = tuple(v.name for v in spec.variables)
+    lo = min((0, *(v.lo for v in spec.variables if not v.is_bool)))
+    hi = max((1, *(v.hi for v in spec.variables if not v.is_bool)))
+    values = array(_typecode(lo, hi))
+    ranks = array("i")
+    indptr = array("q", [0])
+    indices = array("i")
     for _, state, rank, out in walk:
-        values.append(state)
+        values.extend([int(state[n]) for n in names])
         ranks.append(rank)
-        succ.append(tuple(out))
-    return ExplicitStrategy(
-        spec=walk.spec,
-        states=tuple(values),
-        ranks=tuple(ranks),
-        succ=tuple(succ),
-        initial=walk.initial,
-        robotics=walk.robotics,
-    )
+        if len(walk) >= 2**31 and indices.typecode == "i":
+            indices = array("q", indices)
+        indices.extend(out)
+        indptr.append(len(indices))
+    return ExplicitStrategy.from_arrays(spec, values, ranks, indptr, indices, walk.initial,
+                                        walk.robotics)

@@ -3,6 +3,10 @@ and the brute-force checker of test_check: same verdicts on strategies and on th
 
 from __future__ import annotations
 
+import json
+import pickle
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -18,10 +22,15 @@ from test_check import (
     random_specs,
 )
 
+from synthesis import strategy_file
 from synthesis.check import load_machine, verify
-from synthesis.check_fast import MachineArrays, verify_fast
+from synthesis.check_fast import MachineArrays, read_arrays, verify_fast
+from synthesis.errors import StrategyFormatError
+from synthesis.explicit import ExplicitStrategy
 from synthesis.parser import parse_file, parse_structured
 from synthesis.spec import Spec
+from synthesis.strategy import explicit, synthesize
+from synthesis.strategy_file import read_json
 
 
 def _both(spec: Spec, doc: dict, robotics: bool = False) -> tuple[bool, bool]:
@@ -97,3 +106,102 @@ def test_arrays_from_machine_round_trip() -> None:
     assert verify_fast(spec, a).ok
     bad = MachineArrays(a.names, a.values, a.indptr, np.array([0, 1, 0, 5]), a.initial)
     assert not verify_fast(spec, bad).ok
+
+
+# --------------------------------------------------------------------------- streaming reader
+
+
+def _same_arrays(a: MachineArrays, b: MachineArrays) -> bool:
+    return (a.names == b.names and a.values.tolist() == b.values.tolist()
+            and a.indptr.tolist() == b.indptr.tolist()
+            and a.indices.tolist() == b.indices.tolist()
+            and a.initial.tolist() == b.initial.tolist())
+
+
+def _layouts(doc: dict) -> dict[str, str]:
+    """The same document as our compact writer, Slugs' spaced layout, and reordered keys."""
+    reordered = {**doc, "nodes": {k: {"trans": n["trans"], "state": n["state"],
+                                      **({"rank": n["rank"]} if "rank" in n else {})}
+                                  for k, n in doc["nodes"].items()}}
+    nodes_first = {"nodes": doc["nodes"], **{k: v for k, v in doc.items() if k != "nodes"}}
+    return {"compact": json.dumps(doc, separators=(",", ":")) + "\n",
+            "spaced": json.dumps(doc, indent="\t"),
+            "reordered": json.dumps(reordered),
+            "nodes_first": json.dumps(nodes_first)}
+
+
+@pytest.mark.parametrize("name", ["networks.slugsin", "twoDimensionalCost/simple1.slugsin"])
+@pytest.mark.parametrize("fmt", ["json", "slugs-json"])
+def test_streaming_reader_equals_full_reader(tmp_path: Path, name: str, fmt: str,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    spec = parse_file(require(EXAMPLES / name))
+    machine = explicit(synthesize(spec))
+    doc = machine.to_json() if fmt == "json" else machine.to_slugs_json()
+    want = MachineArrays.of_machine(spec, load_machine(spec, doc))
+    for layout, text in _layouts(doc).items():
+        path = tmp_path / f"{layout}.json"
+        path.write_text(text)
+        for chunk in (5, 97, 1 << 20):
+            got, goals = read_arrays(spec, path, chunk=chunk)
+            assert _same_arrays(got, want), (layout, chunk)
+            assert goals == max(1, len(spec.sys_prog))
+        if layout != "nodes_first":  # these are read node by node, never as a whole document
+            with monkeypatch.context() as m:
+                m.setattr(strategy_file, "read_json", _no_full_read)
+                assert _same_arrays(read_arrays(spec, path, chunk=64)[0], want), layout
+        assert verify_fast(spec, path).ok and verify_fast(spec, str(path)).ok
+    # plain Slugs output has no 'initial': every node meeting ENV_INIT and SYS_INIT is initial
+    if fmt == "slugs-json":
+        bare = {k: v for k, v in doc.items() if k != "initial"}
+        path = tmp_path / "bare.json"
+        path.write_text(json.dumps(bare, indent="\t"))
+        want_bare = MachineArrays.of_machine(spec, load_machine(spec, bare))
+        assert _same_arrays(read_arrays(spec, path)[0], want_bare)
+
+
+def _no_full_read(path: object) -> None:
+    raise AssertionError("the streaming reader fell back to reading the whole document")
+
+
+def test_streaming_reader_verdicts_and_errors(tmp_path: Path) -> None:
+    spec = parse_file(require(EXAMPLES / "networks.slugsin"))
+    doc = explicit(synthesize(spec)).to_json()
+    rng = np.random.default_rng(5)
+    path = tmp_path / "m.json"
+    for what, mutant in mutations(doc, spec, rng, 12):
+        path.write_text(json.dumps(mutant, separators=(",", ":")))
+        assert verify_fast(spec, path).ok == verify(spec, mutant).ok, what
+    text = json.dumps(doc, separators=(",", ":"))
+    bad_id = json.loads(text)
+    bad_id["nodes"]["0"]["trans"] = [len(doc["nodes"]) + 3]
+    bad_state = json.loads(text)
+    bad_state["nodes"]["1"]["state"] = {"nope": 1}
+    for broken in (text[:len(text) // 2], json.dumps(bad_id), json.dumps(bad_state),
+                   text.replace('"rank":0', '"rank":-1', 1), text + "x"):
+        path.write_text(broken)
+        with pytest.raises(StrategyFormatError) as full:
+            load_machine(spec, read_json(path))
+        with pytest.raises(StrategyFormatError) as streamed:
+            read_arrays(spec, path, chunk=50)
+        assert str(streamed.value) == str(full.value)
+
+
+def test_explicit_strategy_is_compact() -> None:
+    spec = parse_file(require(EXAMPLES / "networks.slugsin"))
+    m = explicit(synthesize(spec))
+    assert m.indices.typecode == "i" and m.ranks.typecode == "i"
+    assert m.values.itemsize <= 2 and len(m.values) == len(m) * len(spec.variables)
+    assert m.n_edges == len(m.indices) == sum(len(s) for s in m.succ)
+    s0 = m.states[0]
+    for v in spec.variables:
+        assert isinstance(s0[v.name], bool) == v.is_bool
+    assert all(type(t) is int for t in m.succ[0]) and type(m.ranks[0]) is int
+    assert m.states[-1] == m.states[len(m) - 1] and m.succ[-1] == m.succ[len(m) - 1]
+    with pytest.raises(IndexError):
+        m.states[len(m)]
+    rebuilt = ExplicitStrategy(spec=spec, states=list(m.states), ranks=list(m.ranks),
+                               succ=list(m.succ), initial=m.initial, robotics=m.robotics)
+    assert rebuilt == m and rebuilt.to_json() == m.to_json()
+    with pytest.raises(AttributeError):
+        m.initial = ()  # type: ignore[misc]
+    assert pickle.loads(pickle.dumps(m)) == m

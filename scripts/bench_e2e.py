@@ -53,6 +53,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -77,8 +78,10 @@ CINDERELLA = ((5, 2, 6, 4), (5, 2, 7, 4), (6, 1, 14, 5), (6, 1, 15, 5), (6, 2, 1
               (6, 2, 14, 6), (6, 3, 10, 6), (6, 3, 11, 6))
 QUICK_CINDERELLA = ((5, 2, 6, 4), (6, 1, 14, 5))
 
-STRATEGY_CASES = ("two_customer_waiter", "cinderella_n5c2_7_by_4", "cinderella_n6c1_14_by_5",
-                  "basicEvasion")
+# realizable cases with the largest explicit strategies that both tools extract in minutes
+# (basicEvasion: ours about 2 minutes, Slugs over half an hour of CPU; run it with --cases)
+STRATEGY_CASES = ("two_customer_waiter", "cinderella_n5c2_7_by_4", "work_n5_l240_slow_auto",
+                  "work_n4_l240_slow_auto", "basicEvasion")
 
 
 @dataclass
@@ -99,6 +102,7 @@ class Run:
     cpu: float
     rss_mb: float
     verdict: str
+    detail: str = ""  # for strategy runs of ours: "N nodes, M transitions"
 
 
 @dataclass
@@ -363,7 +367,9 @@ def run_rounds(cases: Sequence[Case], tools: Sequence[Tool], rounds: int, timeou
                 verdict = "timeout" if code == -9 else tool.verdict(code, out, err)
                 row = rows.setdefault((tool.name, case.name), Row(tool.name, case.name,
                                                                    case.family))
-                row.runs.append(Run(cpu, rss, verdict))
+                found = re.search(r"strategy with (\d+) nodes, (\d+) transitions", err)
+                detail = f"{int(found[1]):,} nodes, {int(found[2]):,} transitions" if found else ""
+                row.runs.append(Run(cpu, rss, verdict, detail))
                 if cpu > heavy_cpu:
                     heavy.add(case.name)
         print(f"  round {r + 1}/{rounds} done (load {load_average()})", file=sys.stderr,
@@ -478,14 +484,16 @@ def policy_table(cases: Sequence[Case], rows: dict[tuple[str, str], Row], data: 
 def strategy_table(cases: Sequence[Case], rows: dict[tuple[str, str], Row], data: dict) -> str:
     lines = ["### Explicit strategies (ours `strategy --format slugs-json` vs Slugs "
              "`--explicitStrategy --jsonOutput`)", "",
-             "| case | ours CPU s | Slugs CPU s | ours/Slugs | ours MB | Slugs MB |",
-             "|---|---:|---:|---:|---:|---:|"]
+             "| case | machine (ours) | ours CPU s | Slugs CPU s | ours/Slugs | ours MB "
+             "| Slugs MB |",
+             "|---|---|---:|---:|---:|---:|---:|"]
     for case in cases:
         ours, theirs = rows.get(("ours", case.name)), rows.get(("slugs", case.name))
         if ours is None:
             continue
         s = (f"{theirs.cpu:.3f} | {ours.cpu / theirs.cpu:.2f} | " if theirs else "— | — | ")
-        lines.append(f"| {case.name} | {ours.cpu:.3f} | {s}{ours.rss_mb:.0f} | "
+        detail = next((r.detail for r in ours.runs if r.detail), "")
+        lines.append(f"| {case.name} | {detail} | {ours.cpu:.3f} | {s}{ours.rss_mb:.0f} | "
                      f"{theirs.rss_mb if theirs else float('nan'):.0f} |")
         data.setdefault("strategies", {})[case.name] = {
             "ours_cpu": ours.cpu, "ours_rss_mb": ours.rss_mb,

@@ -74,6 +74,14 @@ def write_json(spec_path: str, a: MachineArrays, path: Path) -> None:
         f.write("}}\n")
 
 
+def own_peak_mb() -> float:
+    """This process's own peak RSS (VmHWM: unlike ru_maxrss, not inherited across exec)."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
 def check_file(x: int, c: int, path: str) -> None:
     """Child process: verifies the strategy file; prints CPU s and peak RSS MB as JSON."""
     from synthesis.check_fast import verify_fast
@@ -82,8 +90,7 @@ def check_file(x: int, c: int, path: str) -> None:
     t0 = time.process_time()
     res = verify_fast(spec, path)
     cpu = time.process_time() - t0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(json.dumps({"ok": res.ok, "reason": res.reason, "cpu": cpu, "rss_mb": peak}))
+    print(json.dumps({"ok": res.ok, "reason": res.reason, "cpu": cpu, "rss_mb": own_peak_mb()}))
 
 
 def main() -> None:

@@ -441,6 +441,11 @@ def _as_bool(x: Any) -> Any:
     return np.bool_(x)
 
 
+_CHUNK = 1 << 20
+"""Rows per evaluation block: formulas over more rows are evaluated block by block, so the
+intermediate arrays of a formula (columns, sums, comparisons) never exceed a block."""
+
+
 class _Table:
     """Column access for formulas over some nodes (cur) and, for edges, their targets (nxt)."""
 
@@ -466,13 +471,29 @@ class _Table:
         return self._cache[key]
 
     def holds(self, expr: Expr) -> Array:
-        return _evaluator(expr, self.column, self.size)
+        if self.size <= _CHUNK:
+            return _evaluator(expr, self.column, self.size)
+        out = np.empty(self.size, dtype=bool)
+        for lo in range(0, self.size, _CHUNK):
+            out[lo:lo + _CHUNK] = self._part(lo).holds(expr)
+        return out
 
     def all_hold(self, clauses: Sequence[Clause]) -> Array:
+        if self.size > _CHUNK:
+            out = np.empty(self.size, dtype=bool)
+            for lo in range(0, self.size, _CHUNK):
+                out[lo:lo + _CHUNK] = self._part(lo).all_hold(clauses)
+            return out
         ok = np.ones(self.size, dtype=bool)
         for c in clauses:
             ok &= self.holds(c.expr)
         return ok
+
+    def _part(self, lo: int) -> _Table:
+        """The rows lo .. lo + _CHUNK as a table of their own (columns cached per part)."""
+        hi = min(lo + _CHUNK, self.size)
+        return _Table(self.arrays, self.cur[lo:hi], None if self.nxt is None else self.nxt[lo:hi],
+                      self.booleans)
 
     def first_failing(self, clauses: Sequence[Clause], row: int) -> Clause:
         """The first clause false at position `row` (it must exist)."""
@@ -571,10 +592,12 @@ def _check_complete(spec: Spec, clauses: Mapping[str, tuple[Clause, ...]], a: Ma
     ls, ld = (src, dst) if legal.all() else (src[legal], dst[legal])
     node_keys = _input_keys(spec, a, np.arange(a.n_nodes))  # one key per node, not per edge
     n_keys = int(np.max(node_keys)) + 1 if node_keys.size else 1
+    if n_keys < 2**31:
+        node_keys = node_keys.astype(np.int32)
     keys = node_keys[ld]
     if n_keys * max(a.n_nodes, 1) < 2**31:  # (source, input) pairs as int32, sorted in place
         pair = ls.astype(np.int32) * np.int32(n_keys)
-        pair += keys.astype(np.int32)
+        pair += keys
         del keys
         pair.sort()
         first = np.ones(pair.size, dtype=bool)

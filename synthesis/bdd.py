@@ -69,7 +69,8 @@ _GRAPH_ONLY_DEPENDENCY = "networkx"
 """dd imports this at start-up (``dd._utils``) only for its ``to_nx`` graph exports."""
 
 _DEFERRED_WITH_CUDD: tuple[str, ...] = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd",
-                                        "pickle", "pprint", "shlex", "subprocess", "textwrap")
+                                        "pickle", "pprint", "shlex", "subprocess", "textwrap",
+                                        "traceback")
 """Modules ``dd.cudd`` and ``dd._utils`` import at load time but use only in features this
 package leaves alone; :func:`import_backend` defers their loading to their first use.
 
@@ -77,7 +78,9 @@ In dd 0.6 they are touched only inside functions: ``_copy`` in ``BDD.copy``/``du
 (JSON files, copying to another manager), ``_parser`` (with astutils and ply) in
 ``BDD.add_expr``, ``autoref`` in ``copy``/``dump``, ``bdd`` (dd's pure-Python BDD, with
 inspect) in ``pick_iter``, ``pickle`` in the module-level ``dump``/``load``, ``pprint``
-nowhere, ``textwrap`` in error messages, ``subprocess``/``shlex`` in ``_utils``' DOT rendering.
+nowhere, ``textwrap`` in error messages, ``subprocess``/``shlex`` in ``_utils``' DOT rendering;
+``traceback`` (with linecache and tokenize) is what ``logging``, loaded for ``dd.cudd``'s logger,
+needs only to format exceptions.
 The solver calls none of these on the ``solve`` path. ``dd._abc``, ``logging``, ``typing``
 (read while ``dd.cudd`` loads) and ``dd._utils`` (``BDD()`` calls ``_utils.total_memory``)
 load as usual."""

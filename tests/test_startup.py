@@ -80,6 +80,7 @@ NOT_ON_SOLVE_PATH = (
     "synthesis.wellformed", "synthesis.core",  # `gr1-synth check` / `core`; solve: vacuity only
     "dataclasses", "inspect",  # the solve path's value classes are synthesis.record.Record
     "pathlib", "shutil",  # os.path in the parser; argparse told the terminal width (cli.py)
+    "linecache", "tokenize",  # traceback (deferred): logging needs it only to format exceptions
 )
 
 
@@ -159,6 +160,11 @@ def test_dd_features_work_after_deferred_import(tmp_path: Path) -> None:
         "assert shlex.split('a b') == ['a', 'b'] and textwrap.dedent('  x') == 'x'\n"
         "assert 'run' in dir(subprocess)\n"
         "assert subprocess.run([sys.executable, '-c', 'pass']).returncode == 0\n"
+        "import traceback\n"
+        "try:\n"
+        "    1 / 0\n"
+        "except ZeroDivisionError:\n"
+        "    assert 'ZeroDivisionError' in traceback.format_exc()\n"
         "assert deferred_modules() == [], deferred_modules()\n"
         "from synthesis.bdd import _DEFERRED_WITH_CUDD\n"
         "for name in _DEFERRED_WITH_CUDD:\n"

@@ -76,7 +76,9 @@ def test_a_hand_over_moves_an_item_from_the_satchel_to_her_desk_by_physics() -> 
     seen = {p[moved[0]] for p in cell.places}
     assert {"satchel", "worker_hand", "desk"} <= seen  # carried by her pads, not moved for her
     assert w.teleports == 0 and cell.contacts == 0
-    assert all(p in ("satchel", "desk", "worker_hand") for ps in cell.places for p in ps.values())
+    # the third deliverable waits on the Inventory's stock shelf throughout
+    assert all(p in ("satchel", "desk", "worker_hand", "stock")
+               for ps in cell.places for p in ps.values())
 
 
 def _set_up(world: World, fn: Callable[[], None]) -> None:
@@ -142,7 +144,7 @@ def test_a_break_during_the_hand_over_leaves_every_item_accounted_for() -> None:
     assert cell.figure.phase in ("walking_out", "away")  # she left ...
     assert w.worker_item() is None  # ... with empty hands
     places = w.item_places()
-    assert set(places.values()) <= {"satchel", "desk"}, places  # nothing dropped or lost
+    assert set(places.values()) <= {"satchel", "desk", "stock"}, places  # nothing dropped or lost
     assert sum(p == "desk" for p in places.values()) == 3
     assert w.teleports == 0 and cell.contacts == 0
     # the robot is free: the hand-over ended and it stands back on its station
@@ -150,34 +152,14 @@ def test_a_break_during_the_hand_over_leaves_every_item_accounted_for() -> None:
     assert (x, y) == pytest.approx(w.station_xy(w.layout.positions), abs=0.05)
 
 
-def test_paper_bl30_teleports_are_only_the_inventorys_restocks() -> None:
-    from hri_sim.loop.controllers import Recovering, controller_for
-    from hri_sim.loop.episode import Episode
+def test_paper_bl30_moves_no_item_by_a_pose_write() -> None:
+    from hri_sim.loop.episode import run_episode
     from hri_sim.loop.scenario import load
     from hri_sim.resources import resolve_scenario
 
-    scenario = load(resolve_scenario("paper_bl30"))
-    episode = Episode(scenario, seed=0, duration=150.0)
-    world, skills = episode.world, episode.skills
-    restocked: list[int] = []
-    restock = skills.restock
-
-    def counted() -> None:  # the clerk's remaining teleports, counted where they happen
-        before = world.teleports
-        restock()
-        restocked.append(world.teleports - before)
-
-    skills.restock = counted  # type: ignore[method-assign]
-    driver = Recovering(controller_for(scenario.game, "synthesized", scenario.episode.strategy),
-                        episode.params, mode="strategy", emit=episode._emit)
-    inputs = episode.start()
-    episode.commit(driver.initial(inputs), driver.mode)
-    while (inputs := episode.advance()) is not None:
-        episode.commit(driver.move(inputs), driver.mode)
-    s = episode.summary("synthesized")
-    episode.end(s)
+    s = run_episode(load(resolve_scenario("paper_bl30")), seed=0, duration=150.0)
     assert s.deliveries >= 1 and s.pickups >= 1 and s.dropoffs >= 1
     assert s.guarantee_violations == ()
-    assert s.teleports == sum(restocked)  # nothing of the worker's is a pose write
+    assert s.teleports == 0  # neither the worker's side nor the Inventory's restock
+    assert s.robot_person_contacts == 0
     assert all(p != "floor" for p in s.items.values()), s.items
-    _no_item_weld(world)

@@ -305,6 +305,9 @@ def test_drop_off_tries_are_counted_from_the_trace():
                       max_actuator_force_ratio=0.4, dropoff_tries=(1, 0, 0, 0), items_lost=1,
                       **base)
     ph = _merge_physics([a, b])
+    out = ph.pop("episodes_out_of_bounds")
+    assert [(e["seed"], e["teleports"], e["items_lost"]) for e in out] == [(1, 2, 0), (2, 0, 1)]
+    assert all(e["replay"].startswith("hri-sim run ") for e in out)
     assert ph == {"teleports": 2, "teleports_max": 2, "joint_limit_ratio": 0.7,
                   "max_actuator_force_ratio": 0.9, "first_tries": 4, "first_failed": 2,
                   "retries": 2, "retries_failed": 1, "p_not_s_first": 0.5, "p_not_s_retry": 0.5,

@@ -261,6 +261,27 @@ class World(ItemsMixin):
         r, h = self._robot_geoms, self._human_geoms
         return bool(np.any((r[g[:, 0]] & h[g[:, 1]]) | (r[g[:, 1]] & h[g[:, 0]])))
 
+    def robot_person_contact_pairs(self) -> list[tuple[str, str]]:
+        """(robot geom, person geom) names of every robot-person contact now."""
+        d = self.data
+        r, h = self._robot_geoms, self._human_geoms
+        out = []
+        for c in range(int(d.ncon)):
+            g1, g2 = int(d.contact.geom[c][0]), int(d.contact.geom[c][1])
+            if r[g2] and h[g1]:
+                g1, g2 = g2, g1
+            if r[g1] and h[g2]:
+                out.append((self._geom_name(g1), self._geom_name(g2)))
+        return out
+
+    def _geom_name(self, g: int) -> str:
+        name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_GEOM, g)
+        if name:
+            return name
+        body_id = int(self.model.geom_bodyid[g])
+        body = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body_id)
+        return f"{body}#geom{g}"
+
     # ---- worker (people) ------------------------------------------------------------------------
     def set_worker_joint_targets(self, targets: Mapping[str, float]) -> None:
         """Sets the worker's own joint servos (``rise``, ``hip_left``, ..., ``elbow``, ``wrist``,

@@ -266,6 +266,16 @@ def _merge_physics(results: Sequence[EpisodeResult]) -> dict[str, Any]:
         "p_not_s_retry": f2 / t2 if t2 else None,
         "at_most_two_tries_held": (f1 - f2) / f1 if f1 else None,
         "items_lost": sum(r.items_lost for r in results),
+        # the episodes that broke a physical rule, each with its replay command
+        "episodes_out_of_bounds": [
+            {"seed": r.seed, "joint_limit_ratio": r.joint_limit_ratio,
+             "joint_limit_joint": r.joint_limit_joint,
+             "robot_person_contacts": r.robot_person_contacts, "first_contact": r.first_contact,
+             "teleports": r.teleports, "items_lost": r.items_lost,
+             "replay": replay_command(r.scenario, r.seed, r.controller, False, r.duration)}
+            for r in results
+            if (r.joint_limit_ratio or 0.0) > 1.0 or r.robot_person_contacts or r.teleports
+            or r.items_lost],
     }
 
 
@@ -564,6 +574,14 @@ def format_table(summary: CampaignSummary) -> str:
             f"  teleports: {ph['teleports']} (at most {ph['teleports_max']} in an episode); "
             f"joint limit ratio {_ratio(ph['joint_limit_ratio'])}, actuator force ratio "
             f"{_ratio(ph['max_actuator_force_ratio'])}; items lost {ph['items_lost']}")
+        for e in ph.get("episodes_out_of_bounds", [])[:_MAX_FAILURES]:
+            contact = e["first_contact"] or {}
+            lines.append(
+                f"  OUT OF BOUNDS seed {e['seed']}: joint limit ratio "
+                f"{_ratio(e['joint_limit_ratio'])} ({e['joint_limit_joint']}), "
+                f"{e['robot_person_contacts']} contact ticks (first at {contact.get('time')} s: "
+                f"{contact.get('pairs')}), {e['teleports']} teleports, {e['items_lost']} items "
+                f"lost  -> replay: {e['replay']}")
         lines.append(
             f"  drop-off: P(not S) {_rate(ph['p_not_s_first'])} of {ph['first_tries']} first "
             f"tries, {_rate(ph['p_not_s_retry'])} of {ph['retries']} retries; at most two "

@@ -190,6 +190,7 @@ class Episode:
             head_check_period=timing.head_check_period, fail_try=self._fail_try,
             emit=self._emit, worker_check=self._worker_check)
         self.contacts = 0
+        self.first_contact: dict[str, Any] | None = None
         self.monitor = monitor_for(self.params)
         self.state: dict[str, int | bool] | None = None
         self.step_index = 0
@@ -343,6 +344,9 @@ class Episode:
         self.ticks += 1
         if self.world.robot_touches_people():
             self.contacts += 1
+            if self.first_contact is None:
+                self.first_contact = {"time": round(self.world.time, 3),
+                                      "pairs": sorted(set(self.world.robot_person_contact_pairs()))}
         hooks = self.hooks
         if (hooks.on_physics or hooks.on_backlog) and self.ticks % self.observer_every == 0:
             hooks.physics(self.world, self.world.time)
@@ -416,8 +420,10 @@ class Episode:
             perception=self.perception.to_dict(),
             assumptions=self.monitor.assumption_stats(),
             robot_person_contacts=self.contacts,
+            first_robot_person_contact=self.first_contact,
             camera_frames=self.sensors.frames,
             joint_limit_ratio=round(self.world.robot.max_velocity_ratio, 6),
+            joint_limit_joint=self.world.robot.max_velocity_ratio_joint,
             max_actuator_force_ratio=round(self.world.robot.max_force_ratio, 6),
             teleports=self.world.teleports,
             items=self.world.item_places(),

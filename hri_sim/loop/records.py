@@ -79,6 +79,9 @@ class EpisodeSummary:
         joint_limit_ratio: Max over the episode of |joint velocity| / its limit, over the
             robot's actuated joints (hsrb_description limits; the base against 0.22 m/s and
             its yaw rate), sampled at the control rate. At most 1.0.
+        joint_limit_joint: The joint (or ``base (planar)``) where that maximum was reached.
+        first_robot_person_contact: ``{time, pairs}`` of the first robot-person contact
+            (robot geom, person geom names), or None.
         max_actuator_force_ratio: Max of |actuator force| / its force limit. At most 1.0.
         teleports: Item pose writes after reset (nothing but physics should move an item).
         items: Where each item ended (``World.item_places``: gripper, worker_hand,
@@ -115,6 +118,8 @@ class EpisodeSummary:
     robot_person_contacts: int = 0
     camera_frames: int = 0
     joint_limit_ratio: float = 0.0
+    joint_limit_joint: str = ""
+    first_robot_person_contact: dict[str, Any] | None = None
     max_actuator_force_ratio: float = 0.0
     teleports: int = 0
     items: dict[str, str] = field(default_factory=dict)

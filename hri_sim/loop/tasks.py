@@ -95,6 +95,8 @@ class EpisodeResult:
         dropoff_tries: Physics: (first tries, first tries failed, retries, retries failed),
             counted on the spec steps' inputs (tries = 1 or 2, S).
         items_lost: Physics: items that ended on the floor or nowhere known.
+        joint_limit_joint: Physics: where `joint_limit_ratio` was reached.
+        first_contact: Physics: the first robot-person contact ``{time, pairs}``, or None.
     """
 
     index: int
@@ -123,6 +125,8 @@ class EpisodeResult:
     max_actuator_force_ratio: float | None = None
     dropoff_tries: tuple[int, int, int, int] = (0, 0, 0, 0)
     items_lost: int = 0
+    joint_limit_joint: str = ""
+    first_contact: dict[str, Any] | None = None
     faults: bool | None = None
     """Abstract mode: the fault setting asked for (None: the scenario's), for replay commands."""
 
@@ -373,7 +377,9 @@ def _physics_result(task: EpisodeTask, ctx: _Context, duration: float) -> Episod
         max_actuator_force_ratio=getattr(s, "max_actuator_force_ratio", None),
         dropoff_tries=_dropoff_tries(getattr(s, "trace", ())),
         items_lost=sum(1 for place in (getattr(s, "items", None) or {}).values()
-                       if place in ("floor", "unknown")))
+                       if place in ("floor", "unknown")),
+        joint_limit_joint=str(getattr(s, "joint_limit_joint", "")),
+        first_contact=getattr(s, "first_robot_person_contact", None))
 
 
 def _dropoff_tries(trace: Sequence[Mapping[str, Any]]) -> tuple[int, int, int, int]:

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 TYPE_CHECKING = False  # not typing.TYPE_CHECKING: no import of typing for annotations only
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Callable, Sequence
 
     from synthesis.encoding import BDD
     from synthesis.game import Game
 
-__all__ = ["env_satisfiable", "fair_states", "vacuity_warning"]
+__all__ = ["buchi_fixpoint", "env_satisfiable", "fair_states", "vacuity_warning"]
 
 
 def fair_states(game: Game, step: BDD, fairness: Sequence[BDD]) -> BDD:
@@ -36,7 +36,13 @@ def fair_states(game: Game, step: BDD, fairness: Sequence[BDD]) -> BDD:
     def ex(target: BDD) -> BDD:
         return kit.and_exists(step, target, primed)
 
-    targets = tuple(fairness) or (bdd.true,)
+    return buchi_fixpoint(game, ex, tuple(fairness) or (bdd.true,))
+
+
+def buchi_fixpoint(game: Game, pre: Callable[[BDD], BDD], targets: Sequence[BDD]) -> BDD:
+    """``nu Z. AND_i mu Y. pre((T_i & Z') | Y')`` over unprimed bits, for a pre-image `pre`
+    (an existential one here; a game's controllable one in :mod:`synthesis.wellformed`)."""
+    bdd = game.bdd
     z = bdd.true
     while True:
         new = z
@@ -45,7 +51,7 @@ def fair_states(game: Game, step: BDD, fairness: Sequence[BDD]) -> BDD:
             reach = f & zp
             y = bdd.false
             while True:
-                y_new = ex(reach | game.prime(y))
+                y_new = pre(reach | game.prime(y))
                 if y_new == y:
                     break
                 y = y_new

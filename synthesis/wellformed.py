@@ -58,8 +58,8 @@ from synthesis.core import ENV_SECTIONS, SYS_SECTIONS, CoreLine, LineOracle, ddm
 from synthesis.encoding import BDD
 from synthesis.game import Game
 from synthesis.spec import SLUGS_HEADER, Spec
+from synthesis.vacuity import buchi_fixpoint, fair_states, vacuity_warning
 from synthesis.vacuity import env_satisfiable as _env_satisfiable
-from synthesis.vacuity import fair_states, vacuity_warning
 
 __all__ = [
     "CheckReport",
@@ -132,28 +132,13 @@ class CheckReport:
 
 def env_winning_region(game: Game) -> BDD:
     """W of check 3: where the environment can keep its assumptions against every system move."""
-    bdd, kit = game.bdd, game.encoding.kit
+    kit = game.encoding.kit
 
     def epre(target: BDD) -> BDD:
         forced = kit.or_forall(~game.sys_trans, target, game.output_bits_primed)
         return kit.and_exists(game.env_trans, forced, game.input_bits_primed)
 
-    z = bdd.true
-    while True:
-        new = z
-        zp = game.prime(z)
-        for a in game.env_prog:
-            reach = a & zp
-            y = bdd.false
-            while True:
-                y_new = epre(reach | game.prime(y))
-                if y_new == y:
-                    break
-                y = y_new
-            new &= y
-        if new == z:
-            return z
-        z = new
+    return buchi_fixpoint(game, epre, game.env_prog)
 
 
 # --------------------------------------------------------------------------- the checks

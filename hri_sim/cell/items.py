@@ -83,19 +83,22 @@ class ItemsMixin:
     worker_holds: Any
 
     # ---- grasping (by contact and friction: no weld on the robot's side) ---------------------
-    def _finger_touches(self) -> dict[str, set[str]]:
-        """{item: names of the robot's hand geoms ("l", "r", "palm") touching it} now."""
+    def _touching(self, parts: Mapping[int, str]) -> dict[str, set[str]]:
+        """{item: names of the `parts` (geom id -> name) touching it} now, by contact."""
         d = self.data
-        fingers = self._fingers
-        item_of = self._geom_item
+        pads, item_of = parts, self._geom_item
         out: dict[str, set[str]] = {}
         for c in range(d.ncon):
             g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if g1 in fingers and g2 in item_of:
-                out.setdefault(item_of[g2], set()).add(fingers[g1])
-            elif g2 in fingers and g1 in item_of:
-                out.setdefault(item_of[g1], set()).add(fingers[g2])
+            if g1 in pads and g2 in item_of:
+                out.setdefault(item_of[g2], set()).add(pads[g1])
+            elif g2 in pads and g1 in item_of:
+                out.setdefault(item_of[g1], set()).add(pads[g2])
         return out
+
+    def _finger_touches(self) -> dict[str, set[str]]:
+        """{item: names of the robot's hand geoms ("l", "r", "palm") touching it} now."""
+        return self._touching(self._fingers)
 
     def gripper_holds(self, item: str) -> bool:
         """Whether both fingers touch `item` and it lies between them (a friction grasp)."""
@@ -422,17 +425,8 @@ class ItemsMixin:
         return self.data.site_xpos[self._clerk.grip_site].copy()
 
     def _clerk_touches(self) -> dict[str, set[str]]:
-        d = self.data
-        pads = self._clerk.pads
-        item_of = self._geom_item
-        out: dict[str, set[str]] = {}
-        for c in range(d.ncon):
-            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if g1 in pads and g2 in item_of:
-                out.setdefault(item_of[g2], set()).add(pads[g1])
-            elif g2 in pads and g1 in item_of:
-                out.setdefault(item_of[g1], set()).add(pads[g2])
-        return out
+        """{item: the clerk's pads touching it} now, by contact."""
+        return self._touching(self._clerk.pads)
 
     def clerk_holds(self, name: str) -> bool:
         """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""

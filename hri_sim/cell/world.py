@@ -328,16 +328,7 @@ class World(ItemsMixin):
 
     def _pad_touches(self) -> dict[str, set[str]]:
         """{item: her pads ("a", "b") touching it} now, by contact."""
-        d = self.data
-        pads, item_of = self._pad_of, self._geom_item
-        out: dict[str, set[str]] = {}
-        for c in range(d.ncon):
-            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if g1 in pads and g2 in item_of:
-                out.setdefault(item_of[g2], set()).add(pads[g1])
-            elif g2 in pads and g1 in item_of:
-                out.setdefault(item_of[g1], set()).add(pads[g2])
-        return out
+        return self._touching(self._pad_of)
 
     def worker_pads_touch(self, item: str | None = None) -> bool:
         """Whether one of her pads touches `item` (any item when None)."""

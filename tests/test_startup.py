@@ -87,11 +87,13 @@ NOT_ON_SOLVE_PATH = (
 def _solve_code(spec: Path, *, via: str = "synthesis.cli") -> str:
     return (
         "import sys\n"
+        "pre = set(sys.modules)  # what the interpreter and site (e.g. an editable install's\n"
+        "# import hook, which imports pathlib) loaded before us\n"
         f"from {via} import main\n"
         f"rc = main(['solve', {str(spec)!r}])\n"
         "assert rc == 0, rc\n"
         "from synthesis.bdd import deferred_modules\n"
-        f"loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules]\n"
+        f"loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules and m not in pre]\n"
         "assert not loaded, loaded\n"
         "from synthesis.bdd import _DEFERRED_WITH_CUDD\n"
         "assert deferred_modules() == sorted(_DEFERRED_WITH_CUDD), deferred_modules()\n"
@@ -113,10 +115,12 @@ def test_python_m_synthesis_solve_imports_only_what_it_needs(tmp_path: Path) -> 
     spec.write_text(TINY + "\n[ENV_INIT]\nx & !x\n")
     probe = tmp_path / "probe.py"
     probe.write_text(
-        "import atexit, runpy, sys\n"
+        "import sys\n"
+        "pre = set(sys.modules)  # loaded by the interpreter and site, not by the solve path\n"
+        "import atexit, runpy\n"
         "def check():\n"
         "    from synthesis.bdd import deferred_modules\n"
-        f"    loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules]\n"
+        f"    loaded = [m for m in {NOT_ON_SOLVE_PATH!r} if m in sys.modules and m not in pre]\n"
         "    print('LOADED', loaded, 'DEFERRED', deferred_modules(), file=sys.stderr)\n"
         "atexit.register(check)\n"
         f"sys.argv = ['synthesis', 'solve', {str(spec)!r}]\n"

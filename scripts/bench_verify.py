@@ -149,23 +149,6 @@ def main() -> None:
                     f"{write_s:.1f} s) | {a.n_nodes:,} | {a.n_edges:,} | check_fast "
                     f"(streaming read + check, own process: peak RSS {got['rss_mb']:.0f} MB) | "
                     f"{got['cpu']:.2f} | {a.n_edges / got['cpu']:,.0f} |\n")
-    file_row = ""
-    if args.file:
-        path = Path(args.file) / "bench_verify.json"
-        t0 = time.perf_counter()
-        write_json("bench_verify", a, path)
-        write_s = time.perf_counter() - t0
-        size_mb = path.stat().st_size / 2**20
-        done = subprocess.run([sys.executable, __file__, "--inputs", str(x), "--counter", str(c),
-                               "--check-file", str(path)], capture_output=True, text=True,
-                              check=True, env={**os.environ})
-        got = json.loads(done.stdout)
-        assert got["ok"], got["reason"]
-        path.unlink()
-        file_row = (f"| x<{x}, c<{c}, from a {size_mb:.0f} MB JSON file (written in "
-                    f"{write_s:.1f} s) | {a.n_nodes:,} | {a.n_edges:,} | check_fast "
-                    f"(streaming read + check, own process: peak RSS {got['rss_mb']:.0f} MB) | "
-                    f"{got['cpu']:.2f} | {a.n_edges / got['cpu']:,.0f} |\n")
     print("| machine | nodes | transitions | verifier | CPU s | transitions/s |\n"
           "|---|---:|---:|---|---:|---:|\n"
           f"| x<{x}, c<{c} | {a.n_nodes:,} | {a.n_edges:,} | check_fast | {fast_s:.2f} | "

@@ -13,6 +13,7 @@ import importlib
 import sys
 import threading
 import types
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, Protocol
 
@@ -279,37 +280,75 @@ class Reordering:
       reordering).
     * ``compile``: as ``always`` while compiling and the one sift, then off.
     * ``never``: no reordering at all (the declaration order: inputs, then outputs).
-    * ``adaptive`` (default): as ``compile``, then dynamic reordering is switched back on
-      once the live nodes exceed ``growth`` times those of the sifted compiled game (taken as
-      at least ``floor``). Games whose fixpoints stay near the size of the game (peak live
-      nodes measured at 1.5-3.1 times the sifted game on the work-delivery family and the
-      small Slugs examples) never pay for sifting again; games whose iterates outgrow the
-      game (cinderella-stepmother: 33 times, 5 times slower without reordering; Slugs'
-      basicEvasion) get CUDD's dynamic reordering early, before the iterates are large.
+    * ``adaptive`` (default): as ``compile``, then CUDD's dynamic reordering is switched back
+      on only when both (a) the live nodes exceed ``growth`` times those of the sifted game
+      (taken as at least ``floor``) and (b) the BDD work done since the last switch (CUDD's
+      count of computed-table look-ups, one per recursive step of every operation) is at
+      least ``payback`` times the estimated cost of one sift at the current size (live nodes
+      times variables: sifting moves every variable through every level). While it is on,
+      the estimated cost of the reorderings CUDD makes is charged against the work done since
+      compiling; once it exceeds ``budget`` times that work it is switched off again, and
+      (a) and (b) start over from the current size.
 
-    The live node count is read (``Cudd_CheckZeroRef``, a scan of the whole unique table:
-    about 0.5 ms on the work-delivery games, whose fixpoints take thousands of cheap steps) at
-    checkpoints 1..4 and then with a geometric back-off (the next reading after a quarter more
-    checkpoints), so a solve of N steps pays for about 4 ln N readings and a game that blows up
-    in its first steps (cinderella-stepmother: 2 k to 26 k live nodes in 7 steps) is caught in
-    time. The schedule counts checkpoints, not seconds, so the same spec always reorders at
-    the same points: the variable order, and with it the numbering of exported strategy
-    nodes, is reproducible.
+    Why both: the live-node count alone does not tell a game whose iterates are large but
+    cheap (cinderella-stepmother n6c2_14: 25 k live nodes after four fixpoint steps, 0.08 s of
+    solving left, where two sifts cost 0.6 s) from one whose iterates are large and slow
+    (n6c1_14: 34-47 k live nodes for 3 s of steps, twice as fast with reordering). The work
+    since the last switch, measured against what a sift would cost, is the rent-or-buy test:
+    a sift is bought once the game has spent about as much on operations as the sift costs.
+
+    The counts are read (``statistics(exact_node_count=False)``: counters plus a scan of the
+    unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than
+    counting referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the
+    next reading after a quarter more checkpoints), so a solve of N steps pays for about
+    4 ln N readings and a game that blows up in its first steps (cinderella-stepmother: 2 k
+    to 26 k live nodes in 7 steps) is caught in time. Every quantity the decisions use is a
+    count (checkpoints, nodes, look-ups, reorderings), none a clock, so the same spec always
+    reorders at the same points: the variable order, and with it the numbering of exported
+    strategy nodes, is reproducible. (The ``autoref`` backend has no look-up counter: there
+    the work test always passes.)
     """
 
     def __init__(self, manager: BDDManager, policy: bool | str = "adaptive", *,
-                 growth: float = 4.0, floor: int = 2048, backoff: float = 0.25) -> None:
+                 growth: float = 4.0, floor: int = 2048, backoff: float = 0.25,
+                 payback: float = 0.25, budget: float = 0.2,
+                 near_peak: float = 0.75) -> None:
         self.manager = manager
         self.policy = reorder_policy(policy)
         self.growth = growth
         self.floor = floor
         self.backoff = backoff
+        self.payback = payback
+        self.budget = budget
+        self.near_peak = near_peak
         self.limit: int | None = None
         self.enabled_at: int | None = None
         self.readings = 0
+        self.switches = 0
+        self.enabled = False
         self._count = 0
         self._next = 1
+        self._vars = 1
+        self._work0 = 0.0  # look-ups when the fixpoint work began
+        self._mark = 0.0  # look-ups at the last switch
+        self._reorderings = 0
+        self._charged = 0.0
+        self._peak = 0
+        self._large = False
         manager.configure(reordering=self.policy != "never")
+
+    def _read(self) -> tuple[int, float, int]:
+        """(live nodes, computed-table look-ups so far, reorderings so far)."""
+        stats = getattr(self.manager, "statistics", None)
+        if stats is None or backend_of(self.manager) != "cudd":
+            return len(self.manager), float("inf"), 0  # type: ignore[arg-type]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # dd's note on the unit of 'mem'
+            st = stats(exact_node_count=False)
+        return int(st["n_nodes"]), float(st["cache_lookups"]), int(st["n_reorderings"])
+
+    def _sift_cost(self, live: int) -> float:
+        return float(live) * self._vars
 
     def after_compile(self) -> None:
         """Sifts the compiled game once and applies the policy's fixpoint-time setting."""
@@ -320,11 +359,14 @@ class Reordering:
             return
         self.manager.configure(reordering=False)
         if self.policy == "adaptive":
-            live = len(self.manager)  # type: ignore[arg-type]
+            live, lookups, reorderings = self._read()
+            self._vars = max(1, len(getattr(self.manager, "vars", ())))
+            self._work0 = self._mark = lookups
+            self._reorderings = reorderings
             self.limit = int(self.growth * max(live, self.floor))
 
     def checkpoint(self) -> None:
-        """Called between fixpoint steps: enables reordering once the game has outgrown itself."""
+        """Called between fixpoint steps: switches dynamic reordering on or off (``adaptive``)."""
         if self.limit is None:
             return
         self._count += 1
@@ -332,11 +374,37 @@ class Reordering:
             return
         self._next = self._count + max(1, int(self._count * self.backoff))
         self.readings += 1
-        live = len(self.manager)  # type: ignore[arg-type]
-        if live > self.limit:
+        if not self.enabled and not self._large:
+            # small managers: counting referenced nodes (a walk of the unique table) is the
+            # cheaper reading (10 us against dd's statistics' 150 us on the small examples)
+            live = len(self.manager)  # type: ignore[arg-type]
+            self._large = live > self.floor
+            if live <= self.limit:
+                self._peak = max(self._peak, live)
+                return
+        live, lookups, reorderings = self._read()
+        self._large = live > self.floor
+        if self.enabled:
+            if reorderings > self._reorderings:
+                self._charged += (reorderings - self._reorderings) * self._sift_cost(live)
+                self._reorderings = reorderings
+            if self._charged > self.budget * (lookups - self._work0):
+                self.manager.configure(reordering=False)
+                self.enabled = False
+                self.switches += 1
+                self._mark = lookups
+                self._peak = live
+                self.limit = int(self.growth * max(live, self.floor))
+            return
+        self._peak = max(self._peak, live)
+        if (live > self.limit and live >= self.near_peak * self._peak
+                and lookups - self._mark >= self.payback * self._sift_cost(live)):
             self.manager.configure(reordering=True)
-            self.enabled_at = live
-            self.limit = None
+            self.enabled = True
+            self.switches += 1
+            self._reorderings = reorderings
+            if self.enabled_at is None:
+                self.enabled_at = live
 
 
 def backend_of(manager: BDDManager) -> str:

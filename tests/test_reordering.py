@@ -63,7 +63,7 @@ def test_policy_settings_after_compile() -> None:
 def test_adaptive_enables_when_outgrown() -> None:
     bdd = make_manager(reorder="adaptive")
     bdd.declare(*[f"v{i}" for i in range(40)])
-    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10)
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=0.0)
     policy.after_compile()
     assert bdd.configure()["reordering"] is False
     limit = policy.limit
@@ -78,5 +78,41 @@ def test_adaptive_enables_when_outgrown() -> None:
         keep.append(u)
     assert len(bdd) > limit
     policy.checkpoint()
-    assert policy.limit is None and policy.enabled_at is not None
+    assert policy.enabled and policy.enabled_at is not None
     assert bdd.configure()["reordering"] is True
+
+
+def _outgrown(payback: float, budget: float = 0.2) -> tuple[Reordering, object, list]:
+    """A manager whose live nodes exceed the adaptive limit after one checkpoint."""
+    bdd = make_manager(reorder="adaptive")
+    bdd.declare(*[f"v{i}" for i in range(40)])
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=payback, budget=budget)
+    policy.after_compile()
+    keep = []
+    u = bdd.false
+    for i in range(0, 40, 2):
+        u = u | (bdd.var(f"v{i}") & bdd.var(f"v{39 - i}"))
+        keep.append(u)
+    assert policy.limit is not None and len(bdd) > policy.limit
+    return policy, bdd, keep
+
+
+def test_adaptive_waits_until_the_work_pays_for_a_sift() -> None:
+    # the few look-ups spent building the function are far below a sift's cost estimate
+    policy, bdd, _keep = _outgrown(payback=1e6)
+    for _ in range(6):
+        policy.checkpoint()
+    assert not policy.enabled and policy.enabled_at is None
+    assert bdd.configure()["reordering"] is False
+    assert policy.readings == 6
+
+
+def test_adaptive_switches_off_when_reordering_exceeds_its_budget() -> None:
+    policy, bdd, _keep = _outgrown(payback=0.0, budget=1e-9)
+    policy.checkpoint()
+    assert policy.enabled and bdd.configure()["reordering"] is True
+    bdd.reorder()  # a reordering while enabled is charged at the next reading
+    policy.checkpoint()
+    assert not policy.enabled and policy.switches == 2
+    assert bdd.configure()["reordering"] is False
+    assert policy.limit is not None and policy.limit >= 2 * 10

@@ -208,7 +208,8 @@ def compile_spec(spec: Spec, *, reorder: bool | str = True,
         reorder: The variable reordering policy (:class:`synthesis.bdd.Reordering`): a name
             from :data:`synthesis.bdd.REORDER_POLICIES`, True for the default (``adaptive``:
             dynamic reordering while compiling, one sift of the compiled game, then again
-            only when the fixpoint outgrows the game) or False (``never``).
+            only when the fixpoint outgrows the game and its BDD work pays for a sift) or
+            False (``never``).
         bdd: A manager to declare the bits in (a new one when None); it must not yet have
             any of the spec's bit names.
 

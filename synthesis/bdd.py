@@ -281,8 +281,10 @@ class Reordering:
     * ``compile``: as ``always`` while compiling and the one sift, then off.
     * ``never``: no reordering at all (the declaration order: inputs, then outputs).
     * ``adaptive`` (default): as ``compile``, then CUDD's dynamic reordering is switched back
-      on only when both (a) the live nodes exceed ``growth`` times those of the sifted game
-      (taken as at least ``floor``) and (b) the BDD work done since the last switch (CUDD's
+      on only when (a) the live nodes exceed ``growth`` times those of the sifted game (taken
+      as at least ``floor``) at two readings in a row, still within ``near_peak`` of the
+      largest count read since the last switch (not after the iterates collapsed), and (b)
+      the BDD work done since the last switch (CUDD's
       count of computed-table look-ups, one per recursive step of every operation) is at
       least ``payback`` times the estimated cost of one sift at the current size (live nodes
       times variables: sifting moves every variable through every level). While it is on,
@@ -335,6 +337,7 @@ class Reordering:
         self._charged = 0.0
         self._peak = 0
         self._large = False
+        self._above = False
         manager.configure(reordering=self.policy != "never")
 
     def _read(self) -> tuple[int, float, int]:
@@ -381,6 +384,7 @@ class Reordering:
             self._large = live > self.floor
             if live <= self.limit:
                 self._peak = max(self._peak, live)
+                self._above = False
                 return
         live, lookups, reorderings = self._read()
         self._large = live > self.floor
@@ -394,10 +398,12 @@ class Reordering:
                 self.switches += 1
                 self._mark = lookups
                 self._peak = live
+                self._above = False
                 self.limit = int(self.growth * max(live, self.floor))
             return
         self._peak = max(self._peak, live)
-        if (live > self.limit and live >= self.near_peak * self._peak
+        above, self._above = self._above, live > self.limit
+        if (above and self._above and live >= self.near_peak * self._peak
                 and lookups - self._mark >= self.payback * self._sift_cost(live)):
             self.manager.configure(reordering=True)
             self.enabled = True

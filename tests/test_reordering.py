@@ -77,6 +77,8 @@ def test_adaptive_enables_when_outgrown() -> None:
         u = u | (bdd.var(f"v{i}") & bdd.var(f"v{39 - i}"))
         keep.append(u)
     assert len(bdd) > limit
+    policy.checkpoint()  # one reading above the limit is not enough: it may be a passing peak
+    assert not policy.enabled and bdd.configure()["reordering"] is False
     policy.checkpoint()
     assert policy.enabled and policy.enabled_at is not None
     assert bdd.configure()["reordering"] is True
@@ -109,6 +111,7 @@ def test_adaptive_waits_until_the_work_pays_for_a_sift() -> None:
 
 def test_adaptive_switches_off_when_reordering_exceeds_its_budget() -> None:
     policy, bdd, _keep = _outgrown(payback=0.0, budget=1e-9)
+    policy.checkpoint()
     policy.checkpoint()
     assert policy.enabled and bdd.configure()["reordering"] is True
     bdd.reorder()  # a reordering while enabled is charged at the next reading

@@ -62,6 +62,138 @@ def _yaw_quat(yaw: float) -> np.ndarray:
     return np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
 
 
+class _WorkerArm:
+    """The worker alone, for the inverse kinematics of her arm (`World.worker_arm_ik`).
+
+    A scratch model of her figure on its mocap frame, compiled once from the same part
+    (assets/cell/worker.xml) and given the cell's own numbers for every body, joint and site
+    (so its kinematics are the cell's, to the bit): forward kinematics and the grip site's
+    Jacobian then cost a dozen bodies instead of the whole cell. Nothing in the simulation is
+    read or written but through `solve`'s arguments.
+
+    Args:
+        model: The cell's compiled model.
+        worker: Her namespace in it (``layout.worker``).
+        arm_range: Joint ranges of `WORKER_ARM` (rad), one row each.
+    """
+
+    _BODY = ("body_pos", "body_quat", "body_ipos", "body_iquat", "body_mass", "body_inertia",
+             "body_sameframe", "body_simple")
+    _JOINT = ("jnt_pos", "jnt_axis")
+    _SITE = ("site_pos", "site_quat", "site_sameframe")
+    _FLAGS = ("jnt_type", "jnt_bodyid", "body_parentid", "site_bodyid")
+
+    def __init__(self, model: mujoco.MjModel, worker: str, arm_range: np.ndarray) -> None:
+        from dm_control import mjcf
+
+        from hri_sim.cell.scene import _load_part
+
+        root = mjcf.RootElement(model=f"{worker}_arm")
+        frame = root.attach(_load_part("worker.xml", worker))
+        frame.mocap = "true"
+        m = mujoco.MjModel.from_xml_string(root.to_xml_string())
+
+        def ids(kind: mujoco.mjtObj, n: int) -> tuple[list[int], list[int]]:
+            names = [mujoco.mj_id2name(m, kind, i) for i in range(n)]
+            full = [mujoco.mj_name2id(model, kind, name) for name in names]
+            if min(full) < 0:
+                raise RuntimeError(f"the worker's scratch model names {names} unknown to the cell")
+            return list(range(n)), full
+
+        bodies = ids(mujoco.mjtObj.mjOBJ_BODY, m.nbody)
+        bodies = (bodies[0][1:], bodies[1][1:])  # the world is the world
+        joints = ids(mujoco.mjtObj.mjOBJ_JOINT, m.njnt)
+        sites = ids(mujoco.mjtObj.mjOBJ_SITE, m.nsite)
+        for names, (mine, full) in ((self._BODY, bodies), (self._JOINT, joints),
+                                    (self._SITE, sites)):
+            for name in names:
+                getattr(m, name)[mine] = getattr(model, name)[full]
+        qadr_m, qadr_f = m.jnt_qposadr[joints[0]], model.jnt_qposadr[joints[1]]
+        m.qpos0[qadr_m] = model.qpos0[qadr_f]
+        if m.nq != m.njnt or m.nv != m.njnt:
+            raise RuntimeError("the worker's joints are not all hinges and slides")
+        parent_full = {f: p for p, f in zip(*bodies, strict=True)}  # cell id -> mine
+        for name in self._FLAGS:
+            mine, full = (sites if name.startswith("site") else joints if name.startswith("jnt")
+                          else bodies)
+            a, b = getattr(m, name)[mine], getattr(model, name)[full]
+            if name in ("body_parentid", "jnt_bodyid", "site_bodyid"):
+                b = np.array([parent_full.get(int(f), 0) for f in b])
+            if not np.array_equal(a, b):
+                raise RuntimeError(f"the worker's scratch model differs from the cell's: {name}")
+        self.model, self.data = m, mujoco.MjData(m)
+        self._full_qadr = np.asarray(qadr_f, dtype=int)
+        self._qadr_of = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j).split("/", 1)[1]:
+                         int(m.jnt_qposadr[j]) for j in range(m.njnt)}
+        self._mine_qadr = np.asarray(qadr_m, dtype=int)
+        arm_q = [self._qadr_of[j] for j in WORKER_ARM]
+        arm_v = [int(m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{worker}/{j}")])
+                 for j in WORKER_ARM]
+        n = len(WORKER_ARM)
+        if arm_q != list(range(arm_q[0], arm_q[0] + n)) or arm_v != list(range(arm_v[0],
+                                                                               arm_v[0] + n)):
+            raise RuntimeError(f"the worker's arm joints {WORKER_ARM} are not consecutive")
+        self._arm_q = slice(arm_q[0], arm_q[0] + n)  # qpos (a view: the solver's state)
+        self._arm_cols = slice(arm_v[0], arm_v[0] + n)  # Jacobian columns
+        self._lo, self._hi = (np.array(arm_range[:, k], dtype=float) for k in (0, 1))
+        self._damping = 1e-4 * np.eye(n)
+        self._jacp, self._jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        self._site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{worker}/grip_site")
+        self._body = int(m.site_bodyid[self._site])
+        self._mocap = int(m.body_mocapid[bodies[0][0]])
+
+    def solve(self, target: np.ndarray | Sequence[float], point: Sequence[float],
+              pinch: Sequence[float], joints: Mapping[str, float], qpos: np.ndarray,
+              frame: tuple[float, float], quat: np.ndarray) -> tuple[dict[str, float], float]:
+        """`World.worker_arm_ik` on the scratch model: her joints start at the cell's `qpos`
+        (full-model vector), then `joints` (names of hers; others ignored); her frame at
+        `frame` (x, y; z = 0) turned by `quat` (wxyz)."""
+        m, d = self.model, self.data
+        d.qpos[self._mine_qadr] = qpos[self._full_qadr]
+        d.mocap_pos[self._mocap] = (frame[0], frame[1], 0.0)
+        d.mocap_quat[self._mocap] = quat
+        for j, v in joints.items():
+            a = self._qadr_of.get(j)
+            if a is not None:
+                d.qpos[a] = v
+        # Damped least squares, the same arithmetic as numpy's cross/vstack/norm/clip on the
+        # 6 x 6 system, written out on floats and views (numpy's wrappers cost ~10x the math).
+        wx0, wx1, wx2 = (-float(v) for v in point)  # the hand's local +x points to the wrist
+        w0, w1, w2 = wz = tuple(float(v) for v in pinch)
+        wz_neg = (-w0, -w1, -w2)
+        g0, g1, g2 = (float(v) for v in np.asarray(target, dtype=float))
+        xm, sp = d.xmat[self._body], d.site_xpos[self._site]
+        arm, jacp, jacr = d.qpos[self._arm_q], self._jacp, self._jacr
+        cols = self._arm_cols
+        jac = np.empty((6, 6), order="F")  # as numpy's column pick + vstack made it
+        err = math.inf
+        for _ in range(150):
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            r = xm.tolist()
+            x0, x1, x2, z0, z1, z2 = r[0], r[3], r[6], r[2], r[5], r[8]
+            p0, p1, p2 = wz if z0 * w0 + z1 * w1 + z2 * w2 >= 0 else wz_neg
+            s0, s1, s2 = sp.tolist()
+            e_pos = np.array((g0 - s0, g1 - s1, g2 - s2))
+            e_rot = np.array((0.5 * ((x1 * wx2 - x2 * wx1) + (z1 * p2 - z2 * p1)),
+                              0.5 * ((x2 * wx0 - x0 * wx2) + (z2 * p0 - z0 * p2)),
+                              0.5 * ((x0 * wx1 - x1 * wx0) + (z0 * p1 - z1 * p0))))
+            err = math.sqrt(e_pos.dot(e_pos)) + 0.05 * math.sqrt(e_rot.dot(e_rot))
+            if err < 0.002:
+                break
+            mujoco.mj_jacSite(m, d, jacp, jacr, self._site)
+            jac[:3] = jacp[:, cols]
+            np.multiply(jacr[:, cols], 0.15, out=jac[3:])
+            e = np.concatenate((e_pos, 0.15 * e_rot))
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + self._damping, e)
+            dq *= min(1.0, 0.2 / max(1e-9, float(np.abs(dq).max())))
+            q = arm + dq
+            np.maximum(q, self._lo, out=q)
+            np.minimum(q, self._hi, out=q)
+            arm[:] = q
+        return dict(zip(WORKER_ARM, arm.tolist(), strict=True)), err
+
+
 class World(ItemsMixin):
     """The compiled work cell and the only gateway (with `robot.Robot`) to its MuJoCo arrays.
 
@@ -123,7 +255,7 @@ class World(ItemsMixin):
         self._worker_range = np.array([self.model.jnt_range[robot_mod._id(
             self.model, "joint", wp + j)] for j in WORKER_ARM])
         self._pad_of = {self.index.worker_pads[0]: "a", self.index.worker_pads[1]: "b"}
-        self._ik_data = mujoco.MjData(self.model)
+        self._arm = _WorkerArm(self.model, self.layout.worker, self._worker_range)
         self.reset()
         self._add_home_key()
 
@@ -366,45 +498,13 @@ class World(ItemsMixin):
             (joint angles of `WORKER_ARM`, remaining error: position error in m plus 0.05 m
             per radian of orientation error).
         """
-        m, d = self.model, self._ik_data
-        d.qpos[:] = self.data.qpos
-        d.mocap_pos[:] = self.data.mocap_pos
-        d.mocap_quat[:] = self.data.mocap_quat
         x, y, _ = self._person_pose.get(self.layout.worker, (*self.layout.worker_xy, 0.0))
         if frame is not None:
             x, y = float(frame[0]), float(frame[1])
-        d.mocap_pos[self._mocap(self.layout.worker)] = (x, y, 0.0)
+        mocap = self._mocap(self.layout.worker)
         arm_seed = {j: v for j, v in (seed or {}).items() if j in WORKER_ARM}
-        for j, v in {**posture, **arm_seed}.items():
-            if j in self._worker_qpos:
-                d.qpos[self._worker_qpos[j]] = v
-        site = self.index.worker_grip_site
-        body = int(m.site_bodyid[site])
-        want_x = -np.asarray(point, dtype=float)  # the hand's local +x points back to the wrist
-        want_z = np.asarray(pinch, dtype=float)
-        goal = np.asarray(target, dtype=float)
-        qadr = [self._worker_qpos[j] for j in WORKER_ARM]
-        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-        err = math.inf
-        for _ in range(150):
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_comPos(m, d)
-            rot = d.xmat[body].reshape(3, 3)
-            zc = rot[:, 2]
-            z_goal = want_z if zc @ want_z >= 0 else -want_z
-            e_pos = goal - d.site_xpos[site]
-            e_rot = 0.5 * (np.cross(rot[:, 0], want_x) + np.cross(zc, z_goal))
-            err = float(np.linalg.norm(e_pos)) + 0.05 * float(np.linalg.norm(e_rot))
-            if err < 0.002:
-                break
-            mujoco.mj_jacSite(m, d, jacp, jacr, site)
-            jac = np.vstack([jacp[:, self._worker_dof], 0.15 * jacr[:, self._worker_dof]])
-            e = np.concatenate([e_pos, 0.15 * e_rot])
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(6), e)
-            dq *= min(1.0, 0.2 / max(1e-9, float(np.max(np.abs(dq)))))
-            q = d.qpos[qadr] + dq
-            d.qpos[qadr] = np.clip(q, self._worker_range[:, 0], self._worker_range[:, 1])
-        return {j: float(d.qpos[a]) for j, a in zip(WORKER_ARM, qadr, strict=True)}, err
+        return self._arm.solve(target, point, pinch, {**posture, **arm_seed}, self.data.qpos,
+                               (x, y), self.data.mocap_quat[mocap])
 
     # ---- layout and recorder ------------------------------------------------------------------
     def station_xy(self, j: int) -> tuple[float, float]:

@@ -76,25 +76,57 @@ class ItemsMixin:
     _resetting: bool
     _fingers: dict[int, str]
     _geom_item: dict[int, str]
+    _item_order: list[str]
     _robot_geoms: np.ndarray
 
     time: Any
     worker_hand_position: Any
     worker_holds: Any
+    _worker_pinches: Any
+    _pad_touches: Any
 
     # ---- grasping (by contact and friction: no weld on the robot's side) ---------------------
     def _touching(self, parts: Mapping[int, str]) -> dict[str, set[str]]:
-        """{item: names of the `parts` (geom id -> name) touching it} now, by contact."""
+        """{item: names of the `parts` (geom id -> name) touching it} now, by contact.
+
+        One vectorized pass over the contacts (items and parts looked up in per-geom tables);
+        items appear in the order of their first contact, as a loop over the contacts finds
+        them."""
         d = self.data
-        pads, item_of = parts, self._geom_item
+        n = int(d.ncon)
+        if n == 0:
+            return {}
+        role, part_names = self._contact_roles(parts)
+        r = role[d.contact.geom[:n]]  # (n, 2): part k -> k + 1, item k -> -(k + 1), else 0
+        hits = np.flatnonzero(r[:, 0] * r[:, 1] < 0)
+        if hits.size == 0:
+            return {}
+        items = self._item_order
         out: dict[str, set[str]] = {}
-        for c in range(d.ncon):
-            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if g1 in pads and g2 in item_of:
-                out.setdefault(item_of[g2], set()).add(pads[g1])
-            elif g2 in pads and g1 in item_of:
-                out.setdefault(item_of[g1], set()).add(pads[g2])
+        for a, b in r[hits].tolist():
+            part, item = (a, b) if a > 0 else (b, a)
+            out.setdefault(items[-item - 1], set()).add(part_names[part - 1])
         return out
+
+    def _contact_roles(self, parts: Mapping[int, str]) -> tuple[np.ndarray, list[str]]:
+        """Per-geom table of `parts` and items for `_touching` (built once per parts map)."""
+        cache = self.__dict__.setdefault("_roles_cache", {})
+        hit = cache.get(id(parts))
+        if hit is not None and hit[0] is parts and hit[1] == parts:
+            return hit[2], hit[3]
+        if "_item_order" not in self.__dict__:
+            self.__dict__["_item_order"] = sorted(set(self._geom_item.values()))
+        order = {item: k for k, item in enumerate(self._item_order)}
+        role = np.zeros(self.model.ngeom, dtype=np.int64)
+        for g, item in self._geom_item.items():
+            role[g] = -(order[item] + 1)
+        names = list(parts.values())
+        for k, g in enumerate(parts):
+            if role[g] < 0:
+                raise ValueError(f"geom {g} is both an item's and a part ({parts[g]!r})")
+            role[g] = k + 1
+        cache[id(parts)] = (parts, dict(parts), role, names)
+        return role, names
 
     def _finger_touches(self) -> dict[str, set[str]]:
         """{item: names of the robot's hand geoms ("l", "r", "palm") touching it} now."""
@@ -209,6 +241,10 @@ class ItemsMixin:
     def in_satchel(self, name: str) -> bool:
         """Whether the item stands inside the robot's satchel (the walled tray), by geometry."""
         mujoco.mj_kinematics(self.model, self.data)
+        return self._in_satchel(name)
+
+    def _in_satchel(self, name: str) -> bool:
+        """`in_satchel` on the positions as they are (the caller ran the kinematics)."""
         body = self.robot.index.tray_body
         rot = self.data.xmat[body].reshape(3, 3)
         local = rot.T @ (self.item_position(name) - self.data.xpos[body])
@@ -321,9 +357,11 @@ class ItemsMixin:
         """
         return not self.item_welds(name) and self._rests_on(name, self.index.counter_top)
 
-    def _rests_on(self, name: str, top: int, moving_ok: bool = False) -> bool:
+    def _rests_on(self, name: str, top: int, moving_ok: bool = False,
+                  kinematics: bool = True) -> bool:
         m, d = self.model, self.data
-        mujoco.mj_kinematics(m, d)
+        if kinematics:
+            mujoco.mj_kinematics(m, d)
         body = self.index.item_body[name]
         v = self.index.item_dof[name]
         if not moving_ok and np.linalg.norm(d.qvel[v:v + 3]) > 0.05:
@@ -341,27 +379,39 @@ class ItemsMixin:
         """Where an item is now, by physics: ``gripper``, ``worker_hand``, ``clerk_hand``,
         ``satchel``, ``counter``, ``stock`` (the Inventory's shelf), ``desk``, ``floor`` or
         ``elsewhere``."""
-        if self.holding() == name:
-            return "gripper"
-        if self.worker_holds(name):
-            return "worker_hand"
-        if self.clerk_holds(name):
-            return "clerk_hand"
-        if self.in_satchel(name):
-            return "satchel"
-        if self._rests_on(name, self.index.counter_top, moving_ok=True):
-            return "counter"
-        if self._rests_on(name, self._clerk.stock_top, moving_ok=True):
-            return "stock"
-        if self._rests_on(name, self.index.desk_top, moving_ok=True):
-            return "desk"
-        if float(self.item_position(name)[2]) < 0.2:
-            return "floor"
-        return "elsewhere"
+        self._item_geoms(name)
+        return self._place(name, self._place_context())
 
     def item_places(self) -> dict[str, str]:
         """{item: `item_place`} for every item: each is somewhere at every instant."""
-        return {name: self.item_place(name) for name in self.index.item_body}
+        context = self._place_context()
+        return {name: self._place(name, context) for name in self.index.item_body}
+
+    def _place_context(self) -> tuple[str | None, dict[str, set[str]], dict[str, set[str]]]:
+        """What `item_place` asks of the whole cell, once for any number of items: the
+        kinematics, the gripper's item, her pads' and the clerk's pads' contacts."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.holding(), self._pad_touches(), self._clerk_touches()
+
+    def _place(self, name: str, context: tuple[str | None, dict[str, set[str]],
+                                                dict[str, set[str]]]) -> str:
+        held, pads, clerk_pads = context
+        if held == name:
+            return "gripper"
+        d = self.data
+        if self._worker_pinches(name, pads, d.site_xpos[self.index.worker_grip_site]):
+            return "worker_hand"
+        if self._clerk_pinches(name, clerk_pads, d.site_xpos[self._clerk.grip_site]):
+            return "clerk_hand"
+        if self._in_satchel(name):
+            return "satchel"
+        for top, place in ((self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
+                           (self.index.desk_top, "desk")):
+            if self._rests_on(name, top, moving_ok=True, kinematics=False):
+                return place
+        if float(self.item_position(name)[2]) < 0.2:
+            return "floor"
+        return "elsewhere"
 
     def item_at_rest_on_stock(self, name: str) -> bool:
         """Whether `name` rests (still) on the Inventory's stock shelf."""
@@ -431,10 +481,17 @@ class ItemsMixin:
     def clerk_holds(self, name: str) -> bool:
         """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""
         self._item_geoms(name)
-        if {"a", "b"} - self._clerk_touches().get(name, set()):
+        touches = self._clerk_touches()
+        if {"a", "b"} - touches.get(name, set()):
             return False
-        near = np.linalg.norm(self.item_position(name) - self.clerk_grip_position())
-        return bool(near <= 0.2)
+        return self._clerk_pinches(name, touches, self.clerk_grip_position())
+
+    def _clerk_pinches(self, name: str, touches: Mapping[str, set[str]],
+                       grip: np.ndarray) -> bool:
+        """`clerk_holds` given the clerk's pad contacts and its grip point."""
+        if {"a", "b"} - touches.get(name, set()):
+            return False
+        return bool(np.linalg.norm(self.item_position(name) - grip) <= 0.2)
 
     def clerk_touches_robot(self) -> bool:
         """Whether one of the clerk's pads touches a robot geom now."""

@@ -470,9 +470,17 @@ class World(ItemsMixin):
     def worker_holds(self, item: str) -> bool:
         """Whether she pinches `item`: both pads touch it, near her grip site (no weld)."""
         self._item_geoms(item)
-        if {"a", "b"} - self._pad_touches().get(item, set()):
+        touches = self._pad_touches()
+        if {"a", "b"} - touches.get(item, set()):
             return False
-        d = np.linalg.norm(self.item_position(item) - self.worker_grip_position())
+        return self._worker_pinches(item, touches, self.worker_grip_position())
+
+    def _worker_pinches(self, item: str, touches: Mapping[str, set[str]],
+                        grip: np.ndarray) -> bool:
+        """`worker_holds` given her pads' contacts and her grip site's position."""
+        if {"a", "b"} - touches.get(item, set()):
+            return False
+        d = np.linalg.norm(self.item_position(item) - grip)
         return bool(d <= WORKER_GRIP_RADIUS + self._half_height(item))
 
     def worker_item(self) -> str | None:

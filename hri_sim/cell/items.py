@@ -380,12 +380,30 @@ class ItemsMixin:
         ``satchel``, ``counter``, ``stock`` (the Inventory's shelf), ``desk``, ``floor`` or
         ``elsewhere``."""
         self._item_geoms(name)
-        return self._place(name, self._place_context())
+        return self._places_now()[name]
 
     def item_places(self) -> dict[str, str]:
         """{item: `item_place`} for every item: each is somewhere at every instant."""
+        return dict(self._places_now())
+
+    def _places_now(self) -> dict[str, str]:
+        """Every item's place, remembered for the state it was judged in.
+
+        A place is a function of the positions (qpos, the people's mocap frames), the geom
+        pairs in contact and the grasp hysteresis; while none of them changes (between two
+        batches of physics steps the skills, the clerk, her hands and the monitors all ask)
+        the places are not judged again.
+        """
+        d = self.data
+        key = (d.qpos.tobytes(), d.mocap_pos.tobytes(), d.mocap_quat.tobytes(),
+               d.contact.geom[:int(d.ncon)].tobytes(), self._held)
+        memo = self.__dict__.get("_places_memo")
+        if memo is not None and memo[0] == key:
+            return memo[1]
         context = self._place_context()
-        return {name: self._place(name, context) for name in self.index.item_body}
+        places = {name: self._place(name, context) for name in self.index.item_body}
+        self.__dict__["_places_memo"] = (key, places)
+        return places
 
     def _place_context(self) -> tuple[str | None, dict[str, set[str]], dict[str, set[str]]]:
         """What `item_place` asks of the whole cell, once for any number of items: the

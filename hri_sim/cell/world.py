@@ -51,6 +51,11 @@ PAD_CLOSED = 0.11
 WORKER_GRIP_RADIUS = 0.06
 """An item pinched by her pads has its nearest point within this distance (m) of her grip
 site (the point between the pads)."""
+IK_SETTLED = 1e-7
+"""`World.worker_arm_ik` stops once an iteration moves no joint of her arm by this much (rad):
+the target is out of her reach (or her joint ranges) and the solution has settled where it
+stays (measured on 780 solves of paper_bl30: within 1e-6 rad of what 150 iterations reach,
+the remaining error within 1e-7 m, with a seventh of the iterations)."""
 PARK_Z = -20.0
 """Height (m) at which absent people are parked: out of every ray's and camera's reach."""
 COMMAND_PERIOD = 0.1
@@ -166,7 +171,7 @@ class _WorkerArm:
         arm, jacp, jacr = d.qpos[self._arm_q], self._jacp, self._jacr
         cols = self._arm_cols
         jac = np.empty((6, 6), order="F")  # as numpy's column pick + vstack made it
-        err = math.inf
+        err, moved = math.inf, math.inf
         for _ in range(150):
             mujoco.mj_kinematics(m, d)
             mujoco.mj_comPos(m, d)
@@ -179,7 +184,7 @@ class _WorkerArm:
                               0.5 * ((x2 * wx0 - x0 * wx2) + (z2 * p0 - z0 * p2)),
                               0.5 * ((x0 * wx1 - x1 * wx0) + (z0 * p1 - z1 * p0))))
             err = math.sqrt(e_pos.dot(e_pos)) + 0.05 * math.sqrt(e_rot.dot(e_rot))
-            if err < 0.002:
+            if err < 0.002 or moved < IK_SETTLED:
                 break
             mujoco.mj_jacSite(m, d, jacp, jacr, self._site)
             jac[:3] = jacp[:, cols]
@@ -190,6 +195,7 @@ class _WorkerArm:
             q = arm + dq
             np.maximum(q, self._lo, out=q)
             np.minimum(q, self._hi, out=q)
+            moved = float(np.abs(q - arm).max())
             arm[:] = q
         return dict(zip(WORKER_ARM, arm.tolist(), strict=True)), err
 
@@ -501,6 +507,8 @@ class World(ItemsMixin):
         with the hand pointing along `point` (unit, world; the pads beyond her fingertips) and
         the pads closing along `pinch` (either sense). Her legs and rise are `posture`, her
         floor frame `frame` (x, y; default: where she stands now), `seed` the first guess.
+        At most 150 iterations; it stops when the error is below 2 mm or the solution has
+        settled (`IK_SETTLED`). Runs on a scratch model of her alone (`_WorkerArm`).
 
         Returns:
             (joint angles of `WORKER_ARM`, remaining error: position error in m plus 0.05 m

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -62,6 +62,31 @@ class _ClerkIndex:
         )
 
 
+class _Frame(NamedTuple):
+    """A body's or geom's pose as floats: position (3), rotation (9, row-major), half sizes."""
+
+    pos: list[float]
+    rot: list[float]
+    half: list[float]
+
+    def local(self, p: list[float]) -> tuple[float, float, float]:
+        """World point `p` in this frame (rotation transposed times the offset)."""
+        (ox, oy, oz), r = self.pos, self.rot
+        dx, dy, dz = p[0] - ox, p[1] - oy, p[2] - oz
+        return (r[0] * dx + r[3] * dy + r[6] * dz, r[1] * dx + r[4] * dy + r[7] * dz,
+                r[2] * dx + r[5] * dy + r[8] * dz)
+
+
+class _PlaceContext(NamedTuple):
+    """What `ItemsMixin.item_place` judges every item against (`_place_context`)."""
+
+    held: str | None
+    pads: dict[str, set[str]]
+    clerk_pads: dict[str, set[str]]
+    tray: _Frame
+    tops: tuple[tuple[_Frame, str], ...]
+
+
 class ItemsMixin:
     """Grasping and items (part of `World`)."""
 
@@ -98,7 +123,7 @@ class ItemsMixin:
             return {}
         role, part_names = self._contact_roles(parts)
         r = role[d.contact.geom[:n]]  # (n, 2): part k -> k + 1, item k -> -(k + 1), else 0
-        hits = np.flatnonzero(r[:, 0] * r[:, 1] < 0)
+        hits = (r[:, 0] * r[:, 1] < 0).nonzero()[0]
         if hits.size == 0:
             return {}
         items = self._item_order
@@ -243,12 +268,15 @@ class ItemsMixin:
         mujoco.mj_kinematics(self.model, self.data)
         return self._in_satchel(name)
 
-    def _in_satchel(self, name: str) -> bool:
-        """`in_satchel` on the positions as they are (the caller ran the kinematics)."""
-        body = self.robot.index.tray_body
-        rot = self.data.xmat[body].reshape(3, 3)
-        local = rot.T @ (self.item_position(name) - self.data.xpos[body])
-        return bool(abs(local[0]) < 0.05 and abs(local[1]) < 0.12 and 0.0 < local[2] < 0.15)
+    def _in_satchel(self, name: str, tray: _Frame | None = None) -> bool:
+        """`in_satchel` on the positions as they are (the caller ran the kinematics); `tray`:
+        the tray body's `_Frame` when the caller has it."""
+        if tray is None:
+            body = self.robot.index.tray_body
+            tray = _Frame(self.data.xpos[body].tolist(), self.data.xmat[body].tolist(), [])
+        adr = self.index.item_qpos[name]
+        lx, ly, lz = tray.local(self.data.qpos[adr:adr + 3].tolist())
+        return abs(lx) < 0.05 and abs(ly) < 0.12 and 0.0 < lz < 0.15
 
     def place_item_in_tray(self, name: str) -> None:
         """Stands an item in the robot's satchel (a teleport: set-up and restock bookkeeping)."""
@@ -362,18 +390,41 @@ class ItemsMixin:
         m, d = self.model, self.data
         if kinematics:
             mujoco.mj_kinematics(m, d)
-        body = self.index.item_body[name]
         v = self.index.item_dof[name]
         if not moving_ok and np.linalg.norm(d.qvel[v:v + 3]) > 0.05:
             return False
-        lowest = min(float(d.geom_xpos[g][2] - np.abs(d.geom_xmat[g].reshape(3, 3)[2])
-                           @ m.geom_size[g]) for g in self._item_geoms(name))
-        top_rot = d.geom_xmat[top].reshape(3, 3)
-        local = top_rot.T @ (d.xpos[body] - d.geom_xpos[top])
-        half = m.geom_size[top]
-        surface = float(d.geom_xpos[top][2] + half[2])
-        inside = abs(local[0]) <= half[0] and abs(local[1]) <= half[1]
-        return inside and -0.01 <= lowest - surface <= 0.015
+        return self._lies_on(name, self._top_frame(top))
+
+    def _top_frame(self, top: int) -> _Frame:
+        """A top geom's `_Frame` now (position, rotation, half sizes)."""
+        d = self.data
+        return _Frame(d.geom_xpos[top].tolist(), d.geom_xmat[top].tolist(),
+                      self.model.geom_size[top].tolist())
+
+    def _lies_on(self, name: str, top: _Frame) -> bool:
+        """The item's frame inside the top's outline and its lowest corner within [-1, 1.5] cm
+        of the top's surface (positions as they are)."""
+        d = self.data
+        lx, ly, _ = top.local(d.xpos[self.index.item_body[name]].tolist())
+        hx, hy, hz = top.half
+        if not (abs(lx) <= hx and abs(ly) <= hy):
+            return False
+        xpos, xmat = d.geom_xpos, d.geom_xmat
+        lowest = math.inf
+        for g, (s0, s1, s2) in self._box_sizes(name):
+            r = xmat[g].tolist()
+            z = float(xpos[g, 2]) - (abs(r[6]) * s0 + abs(r[7]) * s1 + abs(r[8]) * s2)
+            lowest = min(lowest, z)
+        return -0.01 <= lowest - (top.pos[2] + hz) <= 0.015
+
+    def _box_sizes(self, name: str) -> list[tuple[int, list[float]]]:
+        """[(geom, half sizes)] of an item's geoms (looked up once)."""
+        cache = self.__dict__.setdefault("_box_sizes_cache", {})
+        boxes = cache.get(name)
+        if boxes is None:
+            boxes = [(g, self.model.geom_size[g].tolist()) for g in sorted(self._item_geoms(name))]
+            cache[name] = boxes
+        return boxes
 
     def item_place(self, name: str) -> str:
         """Where an item is now, by physics: ``gripper``, ``worker_hand``, ``clerk_hand``,
@@ -405,29 +456,34 @@ class ItemsMixin:
         self.__dict__["_places_memo"] = (key, places)
         return places
 
-    def _place_context(self) -> tuple[str | None, dict[str, set[str]], dict[str, set[str]]]:
+    def _place_context(self) -> _PlaceContext:
         """What `item_place` asks of the whole cell, once for any number of items: the
-        kinematics, the gripper's item, her pads' and the clerk's pads' contacts."""
-        mujoco.mj_kinematics(self.model, self.data)
-        return self.holding(), self._pad_touches(), self._clerk_touches()
+        kinematics, the gripper's item, her pads' and the clerk's pads' contacts, the frames
+        of the satchel and of the three tops."""
+        d = self.data
+        mujoco.mj_kinematics(self.model, d)
+        tray = self.robot.index.tray_body
+        tops = tuple((self._top_frame(top), place) for top, place in (
+            (self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
+            (self.index.desk_top, "desk")))
+        return _PlaceContext(self.holding(), self._pad_touches(), self._clerk_touches(),
+                             _Frame(d.xpos[tray].tolist(), d.xmat[tray].tolist(), []), tops)
 
-    def _place(self, name: str, context: tuple[str | None, dict[str, set[str]],
-                                                dict[str, set[str]]]) -> str:
-        held, pads, clerk_pads = context
-        if held == name:
+    def _place(self, name: str, context: _PlaceContext) -> str:
+        if context.held == name:
             return "gripper"
         d = self.data
-        if self._worker_pinches(name, pads, d.site_xpos[self.index.worker_grip_site]):
+        if self._worker_pinches(name, context.pads, d.site_xpos[self.index.worker_grip_site]):
             return "worker_hand"
-        if self._clerk_pinches(name, clerk_pads, d.site_xpos[self._clerk.grip_site]):
+        if self._clerk_pinches(name, context.clerk_pads, d.site_xpos[self._clerk.grip_site]):
             return "clerk_hand"
-        if self._in_satchel(name):
+        if self._in_satchel(name, context.tray):
             return "satchel"
-        for top, place in ((self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
-                           (self.index.desk_top, "desk")):
-            if self._rests_on(name, top, moving_ok=True, kinematics=False):
+        for top, place in context.tops:
+            if self._lies_on(name, top):
                 return place
-        if float(self.item_position(name)[2]) < 0.2:
+        adr = self.index.item_qpos[name]
+        if float(d.qpos[adr + 2]) < 0.2:
             return "floor"
         return "elsewhere"
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -62,6 +62,31 @@ class _ClerkIndex:
         )
 
 
+class _Frame(NamedTuple):
+    """A body's or geom's pose as floats: position (3), rotation (9, row-major), half sizes."""
+
+    pos: list[float]
+    rot: list[float]
+    half: list[float]
+
+    def local(self, p: list[float]) -> tuple[float, float, float]:
+        """World point `p` in this frame (rotation transposed times the offset)."""
+        (ox, oy, oz), r = self.pos, self.rot
+        dx, dy, dz = p[0] - ox, p[1] - oy, p[2] - oz
+        return (r[0] * dx + r[3] * dy + r[6] * dz, r[1] * dx + r[4] * dy + r[7] * dz,
+                r[2] * dx + r[5] * dy + r[8] * dz)
+
+
+class _PlaceContext(NamedTuple):
+    """What `ItemsMixin.item_place` judges every item against (`_place_context`)."""
+
+    held: str | None
+    pads: dict[str, set[str]]
+    clerk_pads: dict[str, set[str]]
+    tray: _Frame
+    tops: tuple[tuple[_Frame, str], ...]
+
+
 class ItemsMixin:
     """Grasping and items (part of `World`)."""
 
@@ -76,25 +101,57 @@ class ItemsMixin:
     _resetting: bool
     _fingers: dict[int, str]
     _geom_item: dict[int, str]
+    _item_order: list[str]
     _robot_geoms: np.ndarray
 
     time: Any
     worker_hand_position: Any
     worker_holds: Any
+    _worker_pinches: Any
+    _pad_touches: Any
 
     # ---- grasping (by contact and friction: no weld on the robot's side) ---------------------
     def _touching(self, parts: Mapping[int, str]) -> dict[str, set[str]]:
-        """{item: names of the `parts` (geom id -> name) touching it} now, by contact."""
+        """{item: names of the `parts` (geom id -> name) touching it} now, by contact.
+
+        One vectorized pass over the contacts (items and parts looked up in per-geom tables);
+        items appear in the order of their first contact, as a loop over the contacts finds
+        them."""
         d = self.data
-        pads, item_of = parts, self._geom_item
+        n = int(d.ncon)
+        if n == 0:
+            return {}
+        role, part_names = self._contact_roles(parts)
+        r = role[d.contact.geom[:n]]  # (n, 2): part k -> k + 1, item k -> -(k + 1), else 0
+        hits = (r[:, 0] * r[:, 1] < 0).nonzero()[0]
+        if hits.size == 0:
+            return {}
+        items = self._item_order
         out: dict[str, set[str]] = {}
-        for c in range(d.ncon):
-            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
-            if g1 in pads and g2 in item_of:
-                out.setdefault(item_of[g2], set()).add(pads[g1])
-            elif g2 in pads and g1 in item_of:
-                out.setdefault(item_of[g1], set()).add(pads[g2])
+        for a, b in r[hits].tolist():
+            part, item = (a, b) if a > 0 else (b, a)
+            out.setdefault(items[-item - 1], set()).add(part_names[part - 1])
         return out
+
+    def _contact_roles(self, parts: Mapping[int, str]) -> tuple[np.ndarray, list[str]]:
+        """Per-geom table of `parts` and items for `_touching` (built once per parts map)."""
+        cache = self.__dict__.setdefault("_roles_cache", {})
+        hit = cache.get(id(parts))
+        if hit is not None and hit[0] is parts and hit[1] == parts:
+            return hit[2], hit[3]
+        if "_item_order" not in self.__dict__:
+            self.__dict__["_item_order"] = sorted(set(self._geom_item.values()))
+        order = {item: k for k, item in enumerate(self._item_order)}
+        role = np.zeros(self.model.ngeom, dtype=np.int64)
+        for g, item in self._geom_item.items():
+            role[g] = -(order[item] + 1)
+        names = list(parts.values())
+        for k, g in enumerate(parts):
+            if role[g] < 0:
+                raise ValueError(f"geom {g} is both an item's and a part ({parts[g]!r})")
+            role[g] = k + 1
+        cache[id(parts)] = (parts, dict(parts), role, names)
+        return role, names
 
     def _finger_touches(self) -> dict[str, set[str]]:
         """{item: names of the robot's hand geoms ("l", "r", "palm") touching it} now."""
@@ -209,10 +266,17 @@ class ItemsMixin:
     def in_satchel(self, name: str) -> bool:
         """Whether the item stands inside the robot's satchel (the walled tray), by geometry."""
         mujoco.mj_kinematics(self.model, self.data)
-        body = self.robot.index.tray_body
-        rot = self.data.xmat[body].reshape(3, 3)
-        local = rot.T @ (self.item_position(name) - self.data.xpos[body])
-        return bool(abs(local[0]) < 0.05 and abs(local[1]) < 0.12 and 0.0 < local[2] < 0.15)
+        return self._in_satchel(name)
+
+    def _in_satchel(self, name: str, tray: _Frame | None = None) -> bool:
+        """`in_satchel` on the positions as they are (the caller ran the kinematics); `tray`:
+        the tray body's `_Frame` when the caller has it."""
+        if tray is None:
+            body = self.robot.index.tray_body
+            tray = _Frame(self.data.xpos[body].tolist(), self.data.xmat[body].tolist(), [])
+        adr = self.index.item_qpos[name]
+        lx, ly, lz = tray.local(self.data.qpos[adr:adr + 3].tolist())
+        return abs(lx) < 0.05 and abs(ly) < 0.12 and 0.0 < lz < 0.15
 
     def place_item_in_tray(self, name: str) -> None:
         """Stands an item in the robot's satchel (a teleport: set-up and restock bookkeeping)."""
@@ -321,47 +385,107 @@ class ItemsMixin:
         """
         return not self.item_welds(name) and self._rests_on(name, self.index.counter_top)
 
-    def _rests_on(self, name: str, top: int, moving_ok: bool = False) -> bool:
+    def _rests_on(self, name: str, top: int, moving_ok: bool = False,
+                  kinematics: bool = True) -> bool:
         m, d = self.model, self.data
-        mujoco.mj_kinematics(m, d)
-        body = self.index.item_body[name]
+        if kinematics:
+            mujoco.mj_kinematics(m, d)
         v = self.index.item_dof[name]
         if not moving_ok and np.linalg.norm(d.qvel[v:v + 3]) > 0.05:
             return False
-        lowest = min(float(d.geom_xpos[g][2] - np.abs(d.geom_xmat[g].reshape(3, 3)[2])
-                           @ m.geom_size[g]) for g in self._item_geoms(name))
-        top_rot = d.geom_xmat[top].reshape(3, 3)
-        local = top_rot.T @ (d.xpos[body] - d.geom_xpos[top])
-        half = m.geom_size[top]
-        surface = float(d.geom_xpos[top][2] + half[2])
-        inside = abs(local[0]) <= half[0] and abs(local[1]) <= half[1]
-        return inside and -0.01 <= lowest - surface <= 0.015
+        return self._lies_on(name, self._top_frame(top))
+
+    def _top_frame(self, top: int) -> _Frame:
+        """A top geom's `_Frame` now (position, rotation, half sizes)."""
+        d = self.data
+        return _Frame(d.geom_xpos[top].tolist(), d.geom_xmat[top].tolist(),
+                      self.model.geom_size[top].tolist())
+
+    def _lies_on(self, name: str, top: _Frame) -> bool:
+        """The item's frame inside the top's outline and its lowest corner within [-1, 1.5] cm
+        of the top's surface (positions as they are)."""
+        d = self.data
+        lx, ly, _ = top.local(d.xpos[self.index.item_body[name]].tolist())
+        hx, hy, hz = top.half
+        if not (abs(lx) <= hx and abs(ly) <= hy):
+            return False
+        xpos, xmat = d.geom_xpos, d.geom_xmat
+        lowest = math.inf
+        for g, (s0, s1, s2) in self._box_sizes(name):
+            r = xmat[g].tolist()
+            z = float(xpos[g, 2]) - (abs(r[6]) * s0 + abs(r[7]) * s1 + abs(r[8]) * s2)
+            lowest = min(lowest, z)
+        return -0.01 <= lowest - (top.pos[2] + hz) <= 0.015
+
+    def _box_sizes(self, name: str) -> list[tuple[int, list[float]]]:
+        """[(geom, half sizes)] of an item's geoms (looked up once)."""
+        cache = self.__dict__.setdefault("_box_sizes_cache", {})
+        boxes = cache.get(name)
+        if boxes is None:
+            boxes = [(g, self.model.geom_size[g].tolist()) for g in sorted(self._item_geoms(name))]
+            cache[name] = boxes
+        return boxes
 
     def item_place(self, name: str) -> str:
         """Where an item is now, by physics: ``gripper``, ``worker_hand``, ``clerk_hand``,
         ``satchel``, ``counter``, ``stock`` (the Inventory's shelf), ``desk``, ``floor`` or
         ``elsewhere``."""
-        if self.holding() == name:
-            return "gripper"
-        if self.worker_holds(name):
-            return "worker_hand"
-        if self.clerk_holds(name):
-            return "clerk_hand"
-        if self.in_satchel(name):
-            return "satchel"
-        if self._rests_on(name, self.index.counter_top, moving_ok=True):
-            return "counter"
-        if self._rests_on(name, self._clerk.stock_top, moving_ok=True):
-            return "stock"
-        if self._rests_on(name, self.index.desk_top, moving_ok=True):
-            return "desk"
-        if float(self.item_position(name)[2]) < 0.2:
-            return "floor"
-        return "elsewhere"
+        self._item_geoms(name)
+        return self._places_now()[name]
 
     def item_places(self) -> dict[str, str]:
         """{item: `item_place`} for every item: each is somewhere at every instant."""
-        return {name: self.item_place(name) for name in self.index.item_body}
+        return dict(self._places_now())
+
+    def _places_now(self) -> dict[str, str]:
+        """Every item's place, remembered for the state it was judged in.
+
+        A place is a function of the positions (qpos, the people's mocap frames), the geom
+        pairs in contact and the grasp hysteresis; while none of them changes (between two
+        batches of physics steps the skills, the clerk, her hands and the monitors all ask)
+        the places are not judged again.
+        """
+        d = self.data
+        key = (d.qpos.tobytes(), d.mocap_pos.tobytes(), d.mocap_quat.tobytes(),
+               d.contact.geom[:int(d.ncon)].tobytes(), self._held)
+        memo = self.__dict__.get("_places_memo")
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        context = self._place_context()
+        places = {name: self._place(name, context) for name in self.index.item_body}
+        self.__dict__["_places_memo"] = (key, places)
+        return places
+
+    def _place_context(self) -> _PlaceContext:
+        """What `item_place` asks of the whole cell, once for any number of items: the
+        kinematics, the gripper's item, her pads' and the clerk's pads' contacts, the frames
+        of the satchel and of the three tops."""
+        d = self.data
+        mujoco.mj_kinematics(self.model, d)
+        tray = self.robot.index.tray_body
+        tops = tuple((self._top_frame(top), place) for top, place in (
+            (self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
+            (self.index.desk_top, "desk")))
+        return _PlaceContext(self.holding(), self._pad_touches(), self._clerk_touches(),
+                             _Frame(d.xpos[tray].tolist(), d.xmat[tray].tolist(), []), tops)
+
+    def _place(self, name: str, context: _PlaceContext) -> str:
+        if context.held == name:
+            return "gripper"
+        d = self.data
+        if self._worker_pinches(name, context.pads, d.site_xpos[self.index.worker_grip_site]):
+            return "worker_hand"
+        if self._clerk_pinches(name, context.clerk_pads, d.site_xpos[self._clerk.grip_site]):
+            return "clerk_hand"
+        if self._in_satchel(name, context.tray):
+            return "satchel"
+        for top, place in context.tops:
+            if self._lies_on(name, top):
+                return place
+        adr = self.index.item_qpos[name]
+        if float(d.qpos[adr + 2]) < 0.2:
+            return "floor"
+        return "elsewhere"
 
     def item_at_rest_on_stock(self, name: str) -> bool:
         """Whether `name` rests (still) on the Inventory's stock shelf."""
@@ -431,10 +555,17 @@ class ItemsMixin:
     def clerk_holds(self, name: str) -> bool:
         """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""
         self._item_geoms(name)
-        if {"a", "b"} - self._clerk_touches().get(name, set()):
+        touches = self._clerk_touches()
+        if {"a", "b"} - touches.get(name, set()):
             return False
-        near = np.linalg.norm(self.item_position(name) - self.clerk_grip_position())
-        return bool(near <= 0.2)
+        return self._clerk_pinches(name, touches, self.clerk_grip_position())
+
+    def _clerk_pinches(self, name: str, touches: Mapping[str, set[str]],
+                       grip: np.ndarray) -> bool:
+        """`clerk_holds` given the clerk's pad contacts and its grip point."""
+        if {"a", "b"} - touches.get(name, set()):
+            return False
+        return bool(np.linalg.norm(self.item_position(name) - grip) <= 0.2)
 
     def clerk_touches_robot(self) -> bool:
         """Whether one of the clerk's pads touches a robot geom now."""

@@ -11,7 +11,9 @@ if "MUJOCO_GL" not in os.environ and ctypes.util.find_library("EGL"):
 
 from pathlib import Path  # noqa: E402
 
+import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 from hri_sim.cell import robot  # noqa: E402
 from hri_sim.cell.skills import STOW, SUCCEEDED, Skills  # noqa: E402
@@ -80,6 +82,63 @@ def test_held_item_stays_in_the_gripper_through_a_full_navigate_at_top_speed() -
     assert max(speeds) > 0.97 * robot.MAX_BASE_SPEED  # top speed reached
     assert max(drift) < 0.01  # held by friction, no creep, no slip
     assert world.robot.limit_ratios()[0] <= 1.0
+
+
+def _sampled_steps(world: World, seconds: float, joint: str, before_step=None) -> float:
+    """Runs `seconds` as `World.step` does (the command layer every 0.1 s), but samples
+    |velocity| / limit of `joint` after every 2 ms physics step; returns the largest."""
+    dof = world.robot.index.dof[joint]
+    limit = robot.JOINT_VELOCITY_LIMITS[joint]
+    worst = 0.0
+    for _ in range(round(seconds / 0.1)):
+        world.robot.apply_commands(0.1)
+        for _ in range(round(0.1 / world.timestep)):
+            if before_step is not None:
+                before_step()
+            mujoco.mj_step(world.model, world.data)
+            worst = max(worst, abs(float(world.data.qvel[dof])) / limit)
+        world.robot.record_limits()
+        world.update_held()
+    return worst
+
+
+def test_fingers_closing_freely_stay_under_their_velocity_limit() -> None:
+    """Issue 12: the item slips out of the squeezing fingers, or they close on nothing: the
+    grip's full 1 N m must not drive hand_motor_joint past its 1.0 rad/s (URDF)."""
+    world = World()
+    rob = world.robot
+    rob.set_joint_positions({**STOW, "hand_motor_joint": 0.6, "hand_r_proximal_joint": 0.6})
+    world.forward()
+    # squeezing an item (the grip saturated at 1 N m, the set-point ahead of the fingers) ...
+    world.set_item_pose("work_1", rob.hand_position())
+    rob.set_gripper(robot.GRIPPER_CLOSED)
+    gravity = world.model.opt.gravity.copy()
+    world.model.opt.gravity[:] = 0.0
+    world.step(500)
+    world.model.opt.gravity[:] = gravity
+    assert world.holding() == "work_1"
+    grip = rob.index.actuator["grip"]
+    assert abs(world.data.actuator_force[grip]) == pytest.approx(1.0)
+    squeezed = rob.gripper_opening()
+    # ... it is gone (slipped out): the fingers snap shut
+    world.set_item_pose("work_1", world.item_position("work_1") + np.array([0.0, 0.0, 1.0]))
+    assert _sampled_steps(world, 2.0, "hand_motor_joint") <= 1.0
+    assert rob.gripper_opening() < squeezed - 0.5  # they did close
+    # the most aggressive command straight into the model: the set-point at the far end of its
+    # range (the grip at full torque from the first step), open -> closed and back
+    for start, end in ((1.24, -0.798), (-0.798, 1.24)):
+        rob.set_joint_positions({"hand_motor_joint": start, "hand_r_proximal_joint": start})
+        world.forward()
+        act = rob.index.act["grip"]
+        worst = 0.0
+        for _ in range(1500):
+            world.data.act[act] = end
+            world.data.ctrl[grip] = 0.0
+            mujoco.mj_step(world.model, world.data)
+            worst = max(worst, abs(float(world.data.qvel[rob.index.dof["hand_motor_joint"]])))
+        assert worst <= robot.JOINT_VELOCITY_LIMITS["hand_motor_joint"], (start, worst)
+        assert rob.gripper_opening() == pytest.approx(end, abs=0.05)  # and it got there
+    assert world.warnings() == 0
 
 
 def test_the_livelock_episode_ends_with_the_robot_free_to_go() -> None:

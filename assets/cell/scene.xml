@@ -62,7 +62,7 @@
           <joint type="hinge" armature="0.02" damping="1"/>
         </default>
         <default class="hsrb/finger">
-          <joint type="hinge" armature="0.002" damping="0.10000000000000001"/>
+          <joint type="hinge" armature="0.002" damping="0.55000000000000004"/>
           <geom type="box" group="3" size="0.0089999999999999993 0.0060000000000000001 0.050000000000000003" friction="1.5 0.02 0.001" density="0" pos="0 0 0.050000000000000003" rgba="0.14999999999999999 0.14999999999999999 0.14999999999999999 1"/>
         </default>
       </default>

@@ -36,7 +36,11 @@
         <joint type="hinge" damping="1" armature="0.02"/>
       </default>
       <default class="finger">
-        <joint type="hinge" damping="0.1" armature="0.002"/>
+        <!-- The hand motor's speed-torque line (back-EMF and gear train as joint damping, the
+             same on both mirrored fingers): at the grip's full 1 N m the fingers cannot turn
+             faster than 1 / (2 x 0.55) = 0.91 rad/s, under the URDF hand_motor_joint
+             velocity limit of 1.0 rad/s, however the set-point leads (README "Limits"). -->
+        <joint type="hinge" damping="0.55" armature="0.002"/>
         <geom group="3" type="box" size="0.009 0.006 0.05" pos="0 0 0.05" density="0"
           friction="1.5 0.02 0.001" rgba="0.15 0.15 0.15 1"/>
       </default>

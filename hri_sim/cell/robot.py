@@ -38,11 +38,12 @@ JOINT_VELOCITY_LIMITS: dict[str, float] = {
     "head_tilt_joint": 1.0, "hand_motor_joint": 1.0}
 """Joint velocity limits (m/s or rad/s), hsrb_description ``robots/hsrb4s.urdf`` ``<limit
 velocity>``; the model's ctrlrange of each integrated-velocity servo."""
-TRACKING_GUARD: dict[str, float] = {"arm_lift_joint": 0.03, "hand_motor_joint": 0.1}
+TRACKING_GUARD: dict[str, float] = {"arm_lift_joint": 0.03}
 """Largest lead (m or rad) of a servo set-point over its joint; 0.2 rad for the others. A joint
 held back (blocked, wedged) does not see its set-point run away and snap it free too fast; 0.2
-rad lets each servo (kp, kv from robot.xml) lead by what full speed needs (at most 0.11). The
-hand's 0.1 rad at kp 20 saturates the grip at its 1 N m torque on an item between the fingers."""
+rad lets each servo (kp, kv from robot.xml) lead by what full speed needs (at most 0.11). On the
+hand 0.2 rad at kp 20 saturates the grip at its 1 N m torque, on an item between the fingers or
+closing freely; the model's finger damping (robot.xml) caps the free fingers at 0.91 rad/s."""
 _DEFAULT_GUARD = 0.2
 COMMAND_MARGIN = 0.95
 """Set-points move at most at this fraction of a joint's velocity limit (the servo lags and

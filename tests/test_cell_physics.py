@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from hri_sim.cell import robot  # noqa: E402
+from hri_sim.cell.primitives import REACH  # noqa: E402
 from hri_sim.cell.skills import STOW, SUCCEEDED, Skills  # noqa: E402
 from hri_sim.cell.world import World  # noqa: E402
 from hri_sim.loop.episode import run_episode  # noqa: E402
@@ -138,6 +139,37 @@ def test_fingers_closing_freely_stay_under_their_velocity_limit() -> None:
             worst = max(worst, abs(float(world.data.qvel[rob.index.dof["hand_motor_joint"]])))
         assert worst <= robot.JOINT_VELOCITY_LIMITS["hand_motor_joint"], (start, worst)
         assert rob.gripper_opening() == pytest.approx(end, abs=0.05)  # and it got there
+    assert world.warnings() == 0
+
+
+@pytest.mark.parametrize(("body", "force"), [("torso_lift_link", 300.0),
+                                             ("arm_lift_link", 150.0)])
+def test_a_push_on_the_lift_does_not_drive_it_past_its_velocity_limit(body: str,
+                                                                      force: float) -> None:
+    """Issue 12: a person's arm pushed the torso while the lift ran down at full speed; the
+    lift (a ball-screw axis, 0.2 m/s) must not be back-driven past its limit. Pushes with and
+    against the motion, the arm at full commanded speed, and holding still."""
+    world = World()
+    rob = world.robot
+    pushed = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, f"{robot.PREFIX}/{body}")
+    for lift0, lift1, sign in ((0.6, 0.0, -1.0), (0.05, 0.65, 1.0), (0.6, 0.0, 1.0),
+                               (0.05, 0.65, -1.0), (0.35, 0.35, -1.0), (0.35, 0.35, 1.0)):
+        rob.set_joint_positions({**REACH, "arm_lift_joint": lift0,
+                                 "torso_lift_joint": lift0 / 2})
+        world.forward()
+        world.step(100)
+        rob.set_arm_targets({**REACH, "arm_lift_joint": lift1})
+
+        def push(f: float = sign * force) -> None:
+            world.data.xfrc_applied[pushed, 2] = f
+
+        worst = _sampled_steps(world, 0.3, "arm_lift_joint")  # up to speed, then the push
+        worst = max(worst, _sampled_steps(world, 1.5, "arm_lift_joint", push))
+        world.data.xfrc_applied[pushed] = 0.0
+        worst = max(worst, _sampled_steps(world, 1.0, "arm_lift_joint"))  # and let go
+        assert worst <= 1.0, (lift0, lift1, sign, worst)
+        if lift0 == lift1:  # held: the push moves it by no more than the servo's give
+            assert abs(rob.arm_joint_positions()["arm_lift_joint"] - lift0) < 0.03
     assert world.warnings() == 0
 
 

@@ -199,7 +199,7 @@
           </body>
         </body>
         <body name="hsrb/arm_lift_link" pos="0 0 0.34000000000000002">
-          <joint name="hsrb/arm_lift_joint" class="hsrb/lift" range="0 0.68999999999999995"/>
+          <joint name="hsrb/arm_lift_joint" class="hsrb/lift" range="0 0.68999999999999995" armature="40" damping="300"/>
           <inertial pos="0.051548999999999998 0.042437999999999997 -0.064144999999999994" mass="1.275819" diaginertia="0.004633 0.0080649999999999993 0.007672"/>
           <geom name="hsrb/shoulder_collision" class="hsrb/collision" type="box" size="0.080000000000000002 0.070000000000000007 0.050000000000000003" pos="0.070000000000000007 0.040000000000000001 -0.029999999999999999"/>
           <geom name="hsrb/shoulder_visual" class="hsrb/visual" type="box" size="0.080000000000000002 0.070000000000000007 0.050000000000000003" pos="0.070000000000000007 0.040000000000000001 -0.029999999999999999" rgba="0.84999999999999998 0.10000000000000001 0.10000000000000001 1"/>
@@ -361,7 +361,7 @@
     <general name="hsrb/base_vx" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-553.35000000000002 553.35000000000002" actrange="-0.22 0.22" joint="hsrb/base_x_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="hsrb/base_vy" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-553.35000000000002 553.35000000000002" actrange="-0.22 0.22" joint="hsrb/base_y_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="hsrb/base_wz" class="hsrb/" ctrlrange="-1 1" actlimited="true" forcerange="-73.599999999999994 73.599999999999994" actrange="-1 1" joint="hsrb/base_yaw_joint" dyntype="integrator" gaintype="fixed" biastype="affine" gainprm="100" biasprm="0 0 -100"/>
-    <intvelocity name="hsrb/arm_lift" class="hsrb/hsrb" ctrlrange="-0.20000000000000001 0.20000000000000001" forcerange="-300 300" joint="hsrb/arm_lift_joint" kp="20000" kv="800"/>
+    <intvelocity name="hsrb/arm_lift" class="hsrb/hsrb" ctrlrange="-0.20000000000000001 0.20000000000000001" forcerange="-300 300" joint="hsrb/arm_lift_joint" kp="285000" kv="15000"/>
     <intvelocity name="hsrb/arm_flex" class="hsrb/hsrb" ctrlrange="-1.2 1.2" forcerange="-100 100" joint="hsrb/arm_flex_joint" kp="1000" kv="60"/>
     <intvelocity name="hsrb/arm_roll" class="hsrb/hsrb" ctrlrange="-2 2" forcerange="-100 100" joint="hsrb/arm_roll_joint" kp="300" kv="15"/>
     <intvelocity name="hsrb/wrist_flex" class="hsrb/hsrb" ctrlrange="-1.5 1.5" forcerange="-100 100" joint="hsrb/wrist_flex_joint" kp="300" kv="10"/>

@@ -129,7 +129,12 @@
       </body>
 
       <body name="arm_lift_link" pos="0 0 0.34">
-        <joint name="arm_lift_joint" class="lift" range="0 0.69"/>
+        <!-- The lift is a geared screw axis: its motor's rotor inertia, reflected through the
+             screw, as armature, and the screw's viscous drag as damping. With the servo's
+             velocity gain (kv below) a push on the torso or shoulder within the motor's 300 N
+             changes the lift's speed by push / 15300 N s/m, so at the command layer's 0.19 m/s
+             it stays under the URDF's 0.2 m/s (README "Limits"). -->
+        <joint name="arm_lift_joint" class="lift" range="0 0.69" armature="40" damping="300"/>
         <inertial pos="0.051549 0.042438 -0.064145" mass="1.275819"
           diaginertia="0.004633 0.008065 0.007672"/>
         <geom name="shoulder_collision" class="collision" type="box" size="0.08 0.07 0.05"
@@ -223,7 +228,7 @@
     <!-- Arm, head, hand: integrated-velocity servos. The control is the velocity of the position
          set-point (ctrlrange = the URDF joint velocity limit), the activation is the set-point
          (actrange = the joint range), the force is clamped to the URDF effort limit. -->
-    <intvelocity name="arm_lift" joint="arm_lift_joint" kp="20000" kv="800" ctrlrange="-0.2 0.2"
+    <intvelocity name="arm_lift" joint="arm_lift_joint" kp="285000" kv="15000" ctrlrange="-0.2 0.2"
       forcerange="-300 300" class="hsrb"/>
     <intvelocity name="arm_flex" joint="arm_flex_joint" kp="1000" kv="60" ctrlrange="-1.2 1.2"
       forcerange="-100 100" class="hsrb"/>

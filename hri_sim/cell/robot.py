@@ -41,7 +41,9 @@ velocity>``; the model's ctrlrange of each integrated-velocity servo."""
 TRACKING_GUARD: dict[str, float] = {"arm_lift_joint": 0.03}
 """Largest lead (m or rad) of a servo set-point over its joint; 0.2 rad for the others. A joint
 held back (blocked, wedged) does not see its set-point run away and snap it free too fast; 0.2
-rad lets each servo (kp, kv from robot.xml) lead by what full speed needs (at most 0.11). On the
+rad lets each servo (kp, kv from robot.xml) lead by what full speed needs (at most 0.11). The
+lift's stiff screw servo lags 1.05 cm at 0.19 m/s and its set-point advances 1.9 cm per 0.1 s
+command period: 3 cm keeps its full speed. On the
 hand 0.2 rad at kp 20 saturates the grip at its 1 N m torque, on an item between the fingers or
 closing freely; the model's finger damping (robot.xml) caps the free fingers at 0.91 rad/s."""
 _DEFAULT_GUARD = 0.2

@@ -85,6 +85,36 @@ def test_a_person_keeps_clear_of_the_robot_and_backs_off() -> None:
     assert abs(track[-1][2]) == pytest.approx(LAYOUT.park_distance, abs=1e-6)
 
 
+def test_a_standing_person_makes_way_for_the_robot_coming_close() -> None:
+    """She stands in cell 1 (a long stop); the robot drives at her along the corridor: once it
+    is closer than her clearance she steps out of the corridor, on the side away from it
+    (a robot that drives blind into her must not find her standing still, issue 13)."""
+    cx, cy = LAYOUT.station_xy(1)
+    p = _person(visits=((0.0, 1, 60.0),), speed=(1.3, 1.3))
+    for _ in range(50):  # walks in, stands
+        p.step(DT, FAR, STILL)
+    assert p.route is not None and p.route.kind == "stop" and LAYOUT.cell_of(p.x, p.y) == 1
+    rx, ry, v = cx + 2.0, p.y + 0.1, 0.22
+    dmin = math.inf
+    for _ in range(100):  # 10 s at 0.22 m/s toward her (it would pass through her)
+        rx -= v * DT
+        p.step(DT, (rx, ry), (-v, 0.0))
+        dmin = min(dmin, math.hypot(p.x - rx, p.y - ry))
+    assert p.route is None  # out of the corridor, waiting off it
+    assert p.started[-1][1].kind == "stop"
+    assert p.y < 0 and abs(p.y - LAYOUT.station_xy(0)[1]) == pytest.approx(LAYOUT.park_distance)
+    assert dmin > p.params.clearance - 0.22 * DT - 1e-9  # one tick of the robot's approach
+    q = _person(visits=((0.0, 1, 60.0),), speed=(1.3, 1.3))
+    for _ in range(50):
+        q.step(DT, FAR, STILL)
+    rx = q.x + 2.0
+    for _ in range(100):  # the robot stopping short of her clearance does not chase her away
+        v = 0.22 if rx - q.x > 1.0 else 0.0
+        rx -= v * DT
+        q.step(DT, (rx, q.y), (-v, 0.0))
+    assert q.route is not None and q.route.kind == "stop"
+
+
 def test_intrusion_fault_walks_into_the_robots_way() -> None:
     cx, cy = LAYOUT.station_xy(1)
     p = Person("person_1", LAYOUT, 1, PersonParams(intrude_prob=1.0),

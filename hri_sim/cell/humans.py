@@ -3,7 +3,8 @@
 Obstacle people (:class:`Person`) are independent agents in continuous time: each walks seeded
 routes (cross the corridor, stop in it for a while, walk along it, leave) at comfortable human
 walking speeds, knowing nothing of spec steps, the robot's plan or the spec's assumptions; they
-only keep out of the robot's way. The worker's breaks are a seeded schedule
+only keep out of the robot's way (walking, they do not step closer than their clearance;
+standing, they step aside when it comes closer). The worker's breaks are a seeded schedule
 (:class:`WorkerSchedule`) that her body follows (:class:`WorkerFigure`): she stands up, walks
 away and comes back; she works only while seated.
 """
@@ -57,7 +58,9 @@ class PersonParams:
     side of the corridor, at their own walking speed, with no knowledge of spec steps, of the
     robot's plan or of the spec's assumptions. The only thing they perceive is the robot's body,
     which they do not walk into (they keep `clearance` from its centre, wait, and after
-    `patience` seconds give up the route and step back out of the corridor).
+    `patience` seconds give up the route and step back out of the corridor); standing or
+    waiting in the corridor, they step out of it, on the side away from the robot, when the
+    robot moves closer than `clearance` (they keep their personal space, as people do).
 
     Attributes:
         speed: Range (lo, hi) of walking speeds (m/s) drawn per route (default: comfortable gait
@@ -68,7 +71,11 @@ class PersonParams:
         kinds: Weights of the route kinds ``cross``, ``stop`` and ``along``.
         visits: Scripted walks as (start s, cell, dwell s or NaN: drawn) triples; a person busy
             at the start time begins as soon as they are free.
-        clearance: Distance (m) a person keeps from the robot's centre.
+        clearance: Distance (m) a person keeps from the robot's centre: walking, she does not
+            step closer; standing, she steps aside when the robot comes closer. The default
+            0.85 m is the robot's radius (0.215 m), her half width (about 0.2 m) and the inner
+            edge of the personal zone between people, 0.45 m (E. T. Hall, *The Hidden
+            Dimension*, 1966: personal distance 0.45-1.2 m).
         patience: Seconds a person waits for the robot before stepping back out.
         long_dwell: Range (lo, hi) of a "long" stop (s), used with probability `long_prob`
             (a fault: the spec assumes an obstacle leaves within one step).
@@ -293,7 +300,7 @@ class Person:
             self._maybe_start(dt, robot_xy, robot_v)
             if self.route is None:
                 return False
-        return self._walk(dt, robot_xy)
+        return self._walk(dt, robot_xy, robot_v)
 
     def _maybe_start(self, dt: float, robot_xy: Sequence[float], robot_v: Sequence[float]
                      ) -> None:
@@ -335,9 +342,32 @@ class Person:
         mine = math.hypot(cx - self.x, cy - self.y) / max(self.params.speed[0], 1e-9)
         return self.cell if mine + 1.0 < dist / speed else None  # only if she gets there first
 
-    def _walk(self, dt: float, robot_xy: Sequence[float]) -> bool:
+    def _robot_closing_in(self, robot_xy: Sequence[float], robot_v: Sequence[float]) -> bool:
+        """The robot, within `clearance` of her, moves toward her (faster than 2 cm/s)."""
+        dx, dy = self.x - float(robot_xy[0]), self.y - float(robot_xy[1])
+        d = math.hypot(dx, dy)
+        if d >= self.params.clearance or d < 1e-9:
+            return False
+        return (float(robot_v[0]) * dx + float(robot_v[1]) * dy) / d > 0.02
+
+    def _step_aside(self, robot_xy: Sequence[float], route: Route) -> None:
+        """Gives up the walk and steps out of the corridor on the side away from the robot."""
+        dy = self.y - float(robot_xy[1])
+        side = (1.0 if dy > 0 else -1.0) if abs(dy) > 0.05 else self.side
+        self.route, self._leg, self._waited, self._dwell_left = Route(
+            "back off", route.cell, route.speed, (self._off(self.x, side),),
+            "the robot comes close"), 0, 0.0, 0.0
+
+    def _walk(self, dt: float, robot_xy: Sequence[float],
+              robot_v: Sequence[float] = (0.0, 0.0)) -> bool:
         route = self.route
         assert route is not None
+        if (route.kind not in ("back off", "intrude") and (self._dwell_left > 0 or self._waited > 0)
+                and self._robot_closing_in(robot_xy, robot_v)):
+            # standing in the corridor (or waiting), she keeps her personal space: the robot
+            # coming closer than `clearance`, she makes way, as people do
+            self._step_aside(robot_xy, route)
+            route = self.route
         if self._dwell_left > 0:
             self._dwell_left -= dt
             if self._dwell_left > 1e-9:

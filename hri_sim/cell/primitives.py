@@ -58,6 +58,10 @@ TURN_RATE = 0.8
 looking at the workstation while the base turns under it."""
 BASE_RADIUS = 0.215
 """Radius of the base (m)."""
+LASER_SEES = 2.1 - 0.35
+"""Largest angle (rad) between the base's heading and its direction of travel at which the base
+laser (+-2.1 rad, `hri_sim.cell.robot.LASER_MAX_ANGLE`) still covers the way ahead, with a
+0.35 rad margin for the width of the swept box."""
 
 STOW = {"arm_lift_joint": 0.0, "arm_flex_joint": 0.0, "arm_roll_joint": 0.0,
         "wrist_flex_joint": -1.57, "wrist_roll_joint": 0.0}
@@ -213,6 +217,15 @@ class DriveTo:
             return SUCCEEDED
         speed = MAX_SPEED * min(1.0, dist / self.slow_radius)
         heading = (ex / dist, ey / dist) if dist > 1e-9 else (1.0, 0.0)
+        travel = math.atan2(heading[1], heading[0])
+        if (dist > 0.05 and abs(wrap_angle(travel - yaw)) > LASER_SEES
+                and abs(wrap_angle(travel - self.yaw)) <= LASER_SEES):
+            # the way ahead lies behind the laser's view, and turning toward the goal's yaw
+            # brings it into view: turn first, then go (it never drives blind into a person;
+            # backing up to the desk or the counter, with the goal's yaw facing away from the
+            # way, stays as it is: only the desk or counter is there)
+            self.world.robot.set_base_velocity(0.0, 0.0, _yaw_rate(2.5 * eyaw))
+            return RUNNING
         look = min(self.stop_distance, dist + 0.05)  # nothing beyond the goal (counter, desk)
         if self._ticks % self.laser_every == 0:  # the scan runs at half the control rate
             self._blocked = dist > 0.05 and people_ahead(self.laser_xy(), (x, y), heading, look)

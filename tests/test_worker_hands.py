@@ -163,3 +163,99 @@ def test_paper_bl30_moves_no_item_by_a_pose_write() -> None:
     assert s.teleports == 0  # neither the worker's side nor the Inventory's restock
     assert s.robot_person_contacts == 0
     assert all(p != "floor" for p in s.items.values()), s.items
+
+
+def _reach_for_her_work(cell: Cell) -> str:
+    """The robot at her workstation, arm out, until she holds the oldest work item out."""
+    from hri_sim.cell import skills as S
+
+    w, sk = cell.world, cell.skills
+    cell.run(sk.navigate(w.layout.positions))
+    xn, yn = w.station_xy(w.layout.positions)
+    raised = {**S.STOW, "arm_lift_joint": S.REACH_LIFT}
+    cell.run(S.Seq("reach_out", [  # take_work's first steps
+        S.Call("raise", lambda: w.robot.set_arm_targets(raised)),
+        S.DriveTo("make_room", w, (xn - S.MAKE_ROOM, yn), S.FACE_DESK_YAW,
+                  lambda: np.zeros((0, 2))),
+        S.Call("open", lambda: w.robot.set_gripper(1.0)),
+        S.ArmTo("raised", w, raised),
+        S.ArmTo("reach_out", w, {**S.REACH, "arm_lift_joint": S.REACH_LIFT}),
+    ]))
+    for _ in range(300):
+        if sk._offered() is not None:
+            return str(sk._offered())
+        cell.tick()
+    raise AssertionError("she never held work out")
+
+
+def test_she_lets_go_when_the_fingers_pinch_the_work_not_when_they_touch_it() -> None:
+    """Both (open) fingers touching what she holds out is no grasp: she keeps hold of it until
+    their pinch would carry it (issue 13: she let go into an open hand, the item fell on her
+    desk and her hand, coming back for it, ran into the fingers)."""
+    cell = Cell()
+    w = cell.world
+    item = _reach_for_her_work(cell)
+    touching = w.gripper_holds
+    w.gripper_holds = lambda name: True  # type: ignore[method-assign]  # fingers on both sides
+    for _ in range(30):
+        cell.tick()
+    assert w.worker_item() == item and w.gripper_squeeze(item) == 0.0  # no pinch: she holds on
+    w.gripper_holds = touching  # type: ignore[method-assign]
+    cell.run(cell.skills.take_work())
+    assert w.holding() == item and w.worker_item() is None and w.gripper_squeeze(item) > 2.5
+    assert w.teleports == 0 and cell.contacts == 0
+
+
+def test_the_robot_stops_short_when_she_takes_the_work_back() -> None:
+    """She holds work out, then (a break) lays it back on her desk as the robot reaches for it:
+    the robot's hand stops instead of following it onto her desk and closing on it there."""
+    cell = Cell()
+    w = cell.world
+    _reach_for_her_work(cell)
+    skill = cell.skills.take_work()
+    start = w.robot.hand_position()[0]
+    leaves: list[float] = []
+
+    def wants(t: float) -> bool:  # she decides to go once the robot's hand comes for the work
+        if not leaves and w.robot.hand_position()[0] > start + 0.05:
+            leaves.append(t)
+        return not leaves
+    cell.run(skill, wants=wants, limit=60.0)
+    assert leaves
+    for _ in range(100):
+        cell.tick(False)
+    places = w.item_places()
+    assert w.holding() is None and cell.skills.counts["pickups"] == 0
+    assert any("took" in text and "back" in text for _, _, text in cell.events)
+    assert set(places.values()) <= {"desk", "satchel", "stock"}, places  # nothing dropped
+    assert w.teleports == 0 and cell.contacts == 0
+
+
+def test_she_takes_an_item_standing_against_the_satchels_torso_wall_clear_of_the_torso() -> None:
+    """The robot's torso stands 5 mm behind the satchel's front wall; an item standing against
+    that wall: her palm (above the pinch) stays clear of the torso (issue 13)."""
+    cell = Cell()
+    w = cell.world
+    cell.run(cell.skills.navigate(w.layout.positions))
+
+    def one_item_at_the_front_wall() -> None:
+        pos, rot = w.satchel_frame()
+        w.place_item_on_stock("deliverable_1", slot=1)
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, rot.flatten())
+        w.set_item_pose("deliverable_0", pos + rot @ np.array(
+            [0.024, 0.0, w._half_height("deliverable_0") + 0.001]), quat)  # 4 mm off the wall
+    _set_up(w, one_item_at_the_front_wall)
+    palm = w.model.geom("worker/palm_right").id
+    torso = w.model.geom("hsrb/torso_collision").id
+    gap = [1.0]
+    tick = cell.tick
+
+    def watched(wants_present: bool = True) -> None:
+        tick(wants_present)
+        gap[0] = min(gap[0], mujoco.mj_geomDistance(w.model, w.data, palm, torso, 0.2, None))
+    cell.tick = watched  # type: ignore[method-assign]
+    cell.run(cell.skills.hand_over())
+    assert cell.skills.counts["deliveries"] == 1 and w.item_place("deliverable_0") in (
+        "worker_hand", "desk")
+    assert cell.contacts == 0 and gap[0] > 0.003, gap

@@ -79,8 +79,9 @@
               <joint name="wrist" class="worker" pos="0.06 0 0" range="-1.7 1.0"/>
               <joint name="twist" class="worker" axis="1 0 0" range="-1.9 1.9"/>
               <inertial pos="0 0 0" mass="0.4" diaginertia="0.001 0.001 0.001"/>
-              <!-- The palm (face up in the drawn pose). -->
-              <geom name="palm_right" class="worker" type="box" size="0.06 0.045 0.012"
+              <!-- The palm (face up in the drawn pose), 8 cm across: about the mean hand
+                   breadth of women (ANSUR II, Gordon et al. 2014: 7.9 cm). -->
+              <geom name="palm_right" class="worker" type="box" size="0.06 0.04 0.012"
                 rgba="0.85 0.7 0.6 1"/>
               <site name="hand_site" pos="0 0 0.012" size="0.02" group="5"/>
               <!-- Pinch: two pads beyond the fingertips, facing each other across the palm's

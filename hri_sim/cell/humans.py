@@ -698,14 +698,32 @@ PAD_OPEN, PAD_SHUT = 0.07, 0.11
 closed past any item (the force cap pinches). Before a pinch she opens them only 7 mm wider
 than the item (`_aperture`), so they fit beside items standing next to it."""
 _PAD_REACH, _PAD_HALF = 0.11, 0.003  # m: pad travel (from wide open), pad half thickness
+RELEASE_SQUEEZE = 2.5
+"""Pinch (N, each finger, `World.gripper_squeeze`) of the robot's fingers on the item she holds
+out at which she lets go: half the weight of the heaviest item (the 0.5 kg box), so that with
+the fingers' friction (1) their pinch carries it. In human hand-overs the giver releases as the
+receiver's grip takes over the load (W. P. Chan et al., "Grip forces and load forces in
+handovers", HRI 2012), not at first touch."""
 HAND_SPEED = 2.0
 """Top speed (rad/s) of her fastest arm joint on a reach (all joints arrive together)."""
+ROBOT_HAND_WAIT = 15.0
+"""Longest time (s) she holds her hand up, clear, for the robot's hand to withdraw from over her
+desk before she lowers her arm to rest."""
+DESK_HALF = (0.3, 0.6)
+"""Half sizes (m) of her desk's top along x and y (assets/cell/desk.xml)."""
 STEP_IN = 0.2
 """How far (m) she steps from her seat toward the desk to work standing at it."""
 OFFER_POINT = (-0.11, -0.15, 0.97)
 """Where she holds completed work out for the robot: the item's centre, desk frame (m) with z
 above the floor (where her open palm used to present it)."""
 _DOWN = (0.0, 0.0, -1.0)
+SATCHEL_TILT = 0.2
+"""Tilt (rad) of her hand from pointing straight down as she reaches into the satchel: her
+fingertips lean toward the robot's torso and her palm (8 cm across, 4 to 16 cm above the pinch)
+back toward her, so the palm stays clear of the torso (5 mm behind the satchel's front wall) even
+for an item standing against that wall; straight down it would touch it. She keeps the tilt
+until she has laid the item on her desk (the item stays upright in her pinch); more tilt would
+take her hand out of reach of the desk slots near her body."""
 _REACH_GUESS = {"waist": 0.6, "shoulder_in": 0.0, "shoulder": 0.3, "elbow": 0.0, "wrist": -1.0,
                 "twist": 0.0}  # a first guess of a reach forward and down
 _ALONG_X, _ALONG_Y = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)
@@ -722,7 +740,8 @@ class WorkerHands:
     contacts, the inverse kinematics of her arm): it returns her joint servo targets each tick
     and never moves anything itself. She acts on what she sees: the robot backed up to her desk
     with something in its satchel (she takes it), the robot facing her desk (she offers the
-    oldest item on her desk), the robot's fingers holding what she offers (she lets go).
+    oldest item on her desk), the robot's fingers pinching what she offers (she lets go), the
+    robot's hand reaching over her desk (she keeps her own hand out of its way).
 
     Args:
         world: The World (``hri_sim.cell.world.World``).
@@ -761,6 +780,13 @@ class WorkerHands:
     def _robot_near(self) -> bool:
         x, y, _ = self.world.robot.base_pose()
         return math.hypot(x - self.desk[0], y - self.desk[1]) < 1.4
+
+    def _robot_hand_over_desk(self) -> bool:
+        """The robot's hand reaches in over her desk (past its front edge): she keeps her own
+        hand out of its way until it has withdrawn."""
+        hand = self.world.robot.hand_position()
+        return bool(hand[0] > self.desk[0] - DESK_HALF[0] and abs(hand[1] - self.desk[1])
+                    < DESK_HALF[1] + 0.1)
 
     def _robot_wants_work(self) -> bool:
         """The robot at her workstation holding nothing, facing her desk (it comes for work)
@@ -804,7 +830,7 @@ class WorkerHands:
             leaving: She wants to go on a break: she finishes by putting down what she holds.
         """
         self.leaving = leaving
-        if self._script is None and at_desk:
+        if self._script is None and at_desk and not self._robot_hand_over_desk():
             held = self.world.worker_item()
             if leaving and held is not None:
                 self._start("put_down", self._put_down(held))
@@ -840,11 +866,11 @@ class WorkerHands:
         return dict(_STANDING_LEGS)
 
     def _goal(self, point: np.ndarray, pinch: tuple[float, float, float],
-              seed: dict[str, float]) -> dict[str, float]:
+              seed: dict[str, float], aim: Sequence[float] = _DOWN) -> dict[str, float]:
         """Her arm's joints for `point`; from the last solution, else from fresh guesses."""
         best: tuple[dict[str, float], float] | None = None
         for guess in (seed, _REACH_GUESS, {}):
-            q, err = self.world.worker_arm_ik(point, _DOWN, pinch, self._posture(), seed=guess,
+            q, err = self.world.worker_arm_ik(point, aim, pinch, self._posture(), seed=guess,
                                               frame=self.frame)
             if best is None or err < best[1]:
                 best = (q, err)
@@ -854,7 +880,7 @@ class WorkerHands:
         return best[0]
 
     def _move(self, point: Any, pinch: tuple[float, float, float], pads: float,
-              speed: float = HAND_SPEED) -> Any:
+              speed: float = HAND_SPEED, aim: Sequence[float] = _DOWN) -> Any:
         """Moves her grip site along a straight line to `point` (world, m), then lets her arm
         settle there. The line is cut into 2 cm pieces, each solved by inverse kinematics and
         followed in joint space with her fastest joint at most at `speed`."""
@@ -865,7 +891,7 @@ class WorkerHands:
         prev = dict(self._targets)
         seed = {j: prev[j] for j in ARM_JOINTS if j in prev}
         for k in range(1, pieces + 1):
-            goal = self._goal(start_p + (end_p - start_p) * (k / pieces), pinch, seed)
+            goal = self._goal(start_p + (end_p - start_p) * (k / pieces), pinch, seed, aim)
             seed = goal
             span = max(abs(goal[j] - prev.get(j, goal[j])) for j in goal)
             steps = max(1, math.ceil(span / (speed * 0.1)))
@@ -914,24 +940,31 @@ class WorkerHands:
         return max(0.0, _PAD_REACH - (half + 0.007 + _PAD_HALF))
 
     def _grasp(self, item: str, pinch: tuple[float, float, float], dy: float = 0.0,
-               slow: float = 0.3, dx: float = 0.0) -> Any:
+               slow: float = 0.3, dx: float = 0.0, aim: Sequence[float] = _DOWN) -> Any:
         """Above `item` (`dx`, `dy` m along x, y from its middle), down to its top edge, pads
-        closing until both touch it (or 1.5 s)."""
+        closing until both touch it (or 1.5 s); her hand pointing along `aim`."""
         w = self.world
         p = w.item_top(item)  # she aims at its top edge (it may lean in the satchel)
         ready = self._aperture(item, pinch)
-        yield from self._move((p[0] + dx, p[1] + dy, p[2] + 0.05), pinch, ready, speed=0.6)
+        # on the way over her hand stays as open as it is (it may have just let go of another
+        # item, still between her pads); above this one it closes to the ready span
+        transit = min(ready, float(self._targets.get("pad_a", ready)))
+        yield from self._move((p[0] + dx, p[1] + dy, p[2] + 0.05), pinch, transit, speed=0.6,
+                              aim=aim)
         p = w.item_top(item)
         yield from self._move((p[0] + dx, p[1] + dy, p[2] - _TOP_GRIP), pinch, ready,
-                              speed=slow)
+                              speed=slow, aim=aim)
         for _ in range(15):
             yield lambda dt: {**self._targets, "pad_a": PAD_SHUT, "pad_b": PAD_SHUT}
             if w.worker_holds(item):
                 break
         yield from self._hold(0.3, PAD_SHUT)
 
-    def _lay_down(self, item: str, pinch: tuple[float, float, float]) -> Any:
-        """Carries the pinched item over a free desk slot, lowers it onto the desk, lets go."""
+    def _lay_down(self, item: str, pinch: tuple[float, float, float],
+                  aim: Sequence[float] = _DOWN) -> Any:
+        """Carries the pinched item over a free desk slot, lowers it onto the desk, lets go
+        (her hand pointing along `aim` throughout, as when she took it: the item stays upright
+        in her pinch)."""
         w = self.world
         offset = w.worker_grip_position() - w.item_position(item)
         slot = self._free_slot() + np.array([offset[0], offset[1], 0.0])
@@ -940,25 +973,32 @@ class WorkerHands:
         carry = slot[2] + 2 * height + _CLEAR - hang  # over items standing on the desk
         g = self.world.worker_grip_position()
         if g[2] < carry:
-            yield from self._move((g[0], g[1], carry), pinch, PAD_SHUT, speed=0.8)
-        yield from self._move((slot[0], slot[1], carry), pinch, PAD_SHUT)
+            yield from self._move((g[0], g[1], carry), pinch, PAD_SHUT, speed=0.8, aim=aim)
+        yield from self._move((slot[0], slot[1], carry), pinch, PAD_SHUT, aim=aim)
         yield from self._move((slot[0], slot[1], slot[2] + height - hang + 0.004), pinch,
-                              PAD_SHUT, speed=0.4)
+                              PAD_SHUT, speed=0.4, aim=aim)
         yield from self._hold(0.3, PAD_SHUT)
         wide = min(PAD_OPEN, self._aperture(item, pinch))  # open past the item's faces
         yield from self._hold(0.5, wide)
         g = self.world.worker_grip_position()
-        yield from self._move((g[0], g[1], g[2] + 0.1), pinch, wide)
+        yield from self._move((g[0], g[1], g[2] + 0.1), pinch, wide, aim=aim)
         if self.world.item_place(item) == "desk" and item not in self.desk_order:
             self.desk_order.append(item)
 
     def _rest(self) -> Any:
         """Back to her resting arm, seated (the figure's own arm targets take over): first up,
-        clear of whatever stands on her desk, then in."""
+        clear of whatever stands on her desk, then in and down, once the robot's hand is not
+        over her desk (her arm comes down in front of her body: it would sweep through a hand
+        still reaching over the desk; she waits up to `ROBOT_HAND_WAIT` s for it to withdraw).
+        """
         g = self.world.worker_grip_position()
         clear = DESK_TOP_Z + 0.3
         if g[2] < clear:
             yield from self._move((g[0], g[1], clear), _ALONG_X, PAD_OPEN)
+        for _ in range(round(ROBOT_HAND_WAIT / 0.1)):
+            if not self._robot_hand_over_desk():
+                break
+            yield lambda dt: {**self._targets, "pad_a": PAD_OPEN, "pad_b": PAD_OPEN}
         start = dict(self._targets)
         goal = {**_SEATED_LEGS, "waist": 0.0, "shoulder_in": 0.0, **ARM_REST, "wrist": 0.0,
                 "twist": 0.0}
@@ -968,6 +1008,19 @@ class WorkerHands:
             u = k / steps
             t = {j: start.get(j, g) + (g - start.get(j, g)) * u for j, g in goal.items()}
             yield lambda dt, t=t: {**t, "pad_a": PAD_OPEN, "pad_b": PAD_OPEN}
+
+    def _satchel_aim(self) -> tuple[float, float, float]:
+        """Where her hand points to reach into the satchel: down, tilted by `SATCHEL_TILT`
+        toward the robot's torso (her fingers toward it, her palm and wrist back toward her)."""
+        w = self.world
+        tray = w.satchel_position()
+        x, y, _ = w.robot.base_pose()
+        fx, fy = float(tray[0] - x), float(tray[1] - y)  # from the torso to the satchel
+        n = math.hypot(fx, fy)
+        if n < 1e-9:
+            return _DOWN
+        s, c = math.sin(SATCHEL_TILT), math.cos(SATCHEL_TILT)
+        return (-s * fx / n, -s * fy / n, -c)
 
     def _take(self, item: str) -> Any:
         """Takes `item` out of the satchel and lays it on her desk.
@@ -984,28 +1037,31 @@ class WorkerHands:
         p = w.item_position(item)
         y = float(p[1])
         edge = self.desk[0] - 0.3
+        aim = self._satchel_aim()
         yield from self._stand()
         for point, speed in (((edge + 0.05, y, 1.0), HAND_SPEED), ((edge - 0.02, y, 0.98),
                              HAND_SPEED), ((edge - 0.02, y, 0.55), 0.8)):
             if self.leaving:  # a break before she has it: she leaves it in the satchel
                 yield from self._rest()
                 return
-            yield from self._move(point, pinch, self._aperture(item, pinch), speed=speed)
+            yield from self._move(point, pinch, self._aperture(item, pinch), speed=speed,
+                                  aim=aim)
         if self.leaving:
             yield from self._rest()
             return
-        # Her palm (9 cm across, along the item's thin side here) would brush the robot's torso,
+        # Her palm (8 cm across, along the item's thin side here) would brush the robot's torso,
         # which stands just behind the satchel: she pinches the item off-centre, toward her
-        # desk, as far as its thickness allows (4 mm of pad left on its end faces).
+        # desk, as far as its thickness allows (4 mm of pad left on its end faces), her hand
+        # tilted (`SATCHEL_TILT`) so that the palm above the pinch leans back toward her.
         toward_desk = max(0.0, float(w.item_extent(item)[0]) - 0.004)
-        yield from self._grasp(item, pinch, dx=toward_desk)
+        yield from self._grasp(item, pinch, dx=toward_desk, aim=aim)
         if not w.worker_holds(item):
             self.emit("worker", f"she missed {item} in the satchel", "warn")
             yield from self._hold(0.3, PAD_OPEN)
             g = w.worker_grip_position()
-            yield from self._move((g[0], g[1], 0.62), pinch, PAD_OPEN)
+            yield from self._move((g[0], g[1], 0.62), pinch, PAD_OPEN, aim=aim)
         else:
-            yield from self._lay_down(item, pinch)
+            yield from self._lay_down(item, pinch, aim)
             if (not self.leaving and self._robot_near() and w.holding() is None
                     and self._desk_items()):
                 # the robot will ask for completed work next: she holds it out right away
@@ -1032,9 +1088,13 @@ class WorkerHands:
         yield from self._move((self.desk[0] + ox, self.desk[1] + oy, top - hang), _ALONG_Y,
                               PAD_SHUT)
         away = 0.0
-        while not w.gripper_holds(item):
+        # she lets go when she feels the robot's fingers take it (their pinch would carry it),
+        # not when they merely touch it: open fingers brushing the item hold nothing
+        while not (w.gripper_holds(item) and w.gripper_squeeze(item) >= RELEASE_SQUEEZE):
             away = 0.0 if self._robot_near() else away + 0.1
-            if self.leaving or away > 5.0 or w.worker_item() != item:
+            # leaving, she takes it back, unless the robot's fingers are at it already
+            if (self.leaving and not w.hand_touches(item)) or away > 5.0 \
+                    or w.worker_item() != item:
                 if w.worker_item() == item:
                     yield from self._lay_down(item, _ALONG_Y)
                 yield from self._rest()
@@ -1043,8 +1103,9 @@ class WorkerHands:
         self.emit("worker", f"she lets go of {item}: the robot holds it", "info")
         wide = min(PAD_OPEN, self._aperture(item, _ALONG_Y))
         yield from self._hold(0.6, wide)
-        g = w.worker_grip_position()
-        yield from self._move((g[0] + 0.05, g[1], g[2] + 0.1), _ALONG_Y, wide)
+        g = w.worker_grip_position()  # back toward her from where she held it (never after it)
+        back = max(float(g[0]), self.desk[0] + OFFER_POINT[0]) + 0.05
+        yield from self._move((back, g[1], g[2] + 0.1), _ALONG_Y, wide)
         yield from self._rest()
 
     def _put_down(self, item: str) -> Any:

@@ -107,6 +107,41 @@ class ItemsMixin:
         near = np.linalg.norm(self.item_position(item) - self.robot.hand_position()) <= GRASP_RADIUS
         return {"l", "r"} <= touch and bool(near)
 
+    def gripper_squeeze(self, item: str) -> float:
+        """How hard the robot's fingers pinch `item` now (N): of the two fingers' contact forces
+        on it, each taken along the line from that finger to the other (a finger that only
+        brushes the item, or pushes it sideways, adds nothing), the smaller one. What a person
+        holding the item feels when the robot's grip takes it; 0 when a finger does not press."""
+        self._item_geoms(item)
+        d = self.data
+        item_of = self._geom_item
+        sides: dict[str, list[int]] = {}
+        for g, k in self._fingers.items():
+            sides.setdefault(k, []).append(g)
+        if not {"l", "r"} <= sides.keys():
+            return 0.0
+        centre = {k: np.mean([d.geom_xpos[g] for g in sides[k]], axis=0) for k in ("l", "r")}
+        axis = centre["r"] - centre["l"]
+        n = float(np.linalg.norm(axis))
+        if n < 1e-9:
+            return 0.0
+        inward = {"l": axis / n, "r": -axis / n}  # the way each finger presses to pinch
+        press = {"l": 0.0, "r": 0.0}
+        f6 = np.zeros(6)
+        for c in range(d.ncon):
+            g1, g2 = int(d.contact.geom1[c]), int(d.contact.geom2[c])
+            if item_of.get(g2) == item and self._fingers.get(g1) in press:
+                k, sign = self._fingers[g1], 1.0  # the force on geom2 (the item) by geom1
+            elif item_of.get(g1) == item and self._fingers.get(g2) in press:
+                k, sign = self._fingers[g2], -1.0  # the force on geom1 is the opposite
+            else:
+                continue
+            mujoco.mj_contactForce(self.model, d, c, f6)
+            frame = d.contact.frame[c].reshape(3, 3)
+            on_item = sign * (frame.T @ f6[:3])
+            press[k] += float(on_item @ inward[k])
+        return max(0.0, min(press.values()))
+
     def holding(self) -> str | None:
         """Returns the item the gripper holds by contact, or None (a pure query).
 

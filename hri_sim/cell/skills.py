@@ -5,7 +5,7 @@ turns to -x to place completed work on the inventory counter and to +x to work a
 
 Items move by physics only, and the robot holds nothing by a weld: the completed work is taken
 from the worker's hand with a friction grasp (the fingers close on it at 1 N m; she lets go
-when they hold it), carried, lowered onto the counter until the wrist force/torque sensor
+when their pinch carries it), carried, lowered onto the counter until the wrist force/torque sensor
 shows contact, and released there (it then rests on the counter by contact). The deliverables
 stand in the satchel on the rear of the base, out of the arm's reach, so at the desk the robot
 turns its back to her and she takes one with her own hand (her pads pinch it by friction) and
@@ -143,6 +143,31 @@ class _WaitFor:
 
 
 @dataclass
+class _While:
+    """Runs `steps` in sequence while `keep()` holds; when it fails first, the base stops,
+    `on_stop()` is called and the skill succeeds (what follows decides what to do)."""
+
+    keep: Callable[[], bool]
+    steps: list[Any]
+    world: Any
+    on_stop: Callable[[], None]
+    name: str = "while"
+
+    def tick(self, dt: float) -> Status:
+        """Checks the condition, then ticks the steps."""
+        while self.steps:
+            if not self.keep():
+                self.world.robot.set_base_velocity(0.0, 0.0, 0.0)
+                self.steps.clear()
+                self.on_stop()
+                return SUCCEEDED
+            if self.steps[0].tick(dt) != SUCCEEDED:
+                return RUNNING
+            self.steps.pop(0)
+        return SUCCEEDED
+
+
+@dataclass
 class _Unless:
     """Runs `steps` in sequence unless `skip()` is true when it starts."""
 
@@ -194,6 +219,10 @@ GRASP_DEPTH = 0.06
 clear of the edge: the grasp site lies 0.085 m beyond the palm)."""
 HANDOVER_WAIT = 25.0
 """Longest wait (s) at the desk with the satchel presented for the worker to take an item."""
+OFFER_SLACK = 0.08
+"""The robot goes for the work she holds out only while it stays within this distance (m) of
+her hand-over point (in her hand): when she takes it back (a break, she changed her mind) the
+hand stops short of it instead of following it onto her desk."""
 OFFER_WAIT = 15.0
 """Longest wait (s), arm out, for the worker to hold completed work out."""
 COUNTER_ROOM = 0.35
@@ -455,11 +484,13 @@ class Skills:
 
     def take_work(self) -> Skill:
         """Take the completed work from the worker's hand: reach, wait for her to hold it out,
-        grasp by friction (she lets go when the fingers hold it), retract.
+        grasp by friction (she lets go when the fingers' pinch carries it), retract.
 
         She picks the oldest item on her desk and holds it out when she sees the robot facing
         her desk; the item is chosen when she holds it out and followed while reaching, so a
-        break in between (she puts it down) does not leave a stale target. Without an offer
+        break in between (she puts it down) does not leave a stale target; the hand lines up
+        with it 12 cm short of it, and stops short when she takes it back (it leaves her
+        hand-over point, `OFFER_SLACK`) instead of following it onto her desk. Without an offer
         within `OFFER_WAIT` the skill gives up (no pickup) and retracts: the robot is free.
         """
         world = self.world
@@ -487,6 +518,22 @@ class Skills:
                         - np.array([depth, 0.0, 0.0]))
             return target
 
+        def still_offered() -> bool:
+            """She still holds the chosen item out (in her hand, at her hand-over point), or
+            it is already between the fingers."""
+            if not chosen:
+                return False
+            item = chosen[0]
+            if world.holding() == item:
+                return True
+            near = np.linalg.norm(world.item_position(item) - world.worker_offer_position())
+            return world.item_place(item) == "worker_hand" and bool(near < OFFER_SLACK)
+
+        def withdrawn() -> None:
+            self.emit("pickup", f"the worker took {chosen[0]} back: the hand stops short of it",
+                      "warn")
+            chosen.clear()
+
         def picked() -> None:
             held = world.holding()  # whatever she gave (after a break: maybe another item)
             if chosen and held is not None:
@@ -509,9 +556,14 @@ class Skills:
             ArmTo("reach_out", world, {**REACH, "arm_lift_joint": REACH_LIFT}),
             _WaitFor("worker_offers", world, offered, OFFER_WAIT),
             _Unless(lambda: not chosen, [
-                ServoHand("pre_grasp", world, at((-0.12, 0.0, 0.0)), FACE_DESK_YAW, tol=0.02),
-                ServoHand("to_item", world, at((0.0, 0.0, 0.0)), FACE_DESK_YAW, tol=0.012),
-                _GraspLazy("grasp", world, chosen),
+                _While(still_offered, [
+                    # lined up with the item before going in: coming in 2 cm off to one side,
+                    # the open fingers would meet the item's end instead of closing around it
+                    ServoHand("pre_grasp", world, at((-0.12, 0.0, 0.0)), FACE_DESK_YAW,
+                              tol=0.01),
+                    ServoHand("to_item", world, at((0.0, 0.0, 0.0)), FACE_DESK_YAW, tol=0.012),
+                ], world, withdrawn),
+                _Unless(lambda: not chosen, [_GraspLazy("grasp", world, chosen)]),
             ]),
             Call("picked", picked),
             ServoHand("retract", world, _fixed(world.robot.hand_position, (-0.25, 0.0, 0.03)),
@@ -631,10 +683,12 @@ class Skills:
 
         While the worker is away, a robot that was reaching toward her backs off to where its
         arm swings out (`MAKE_ROOM` before the workstation): nothing of it stays in the space
-        of her hand and desk, and it is free to go whatever the executive does next.
+        of her hand and desk, and it is free to go whatever the executive does next. It stays
+        where it is while its hand and hers touch the same item (the head check missed her in
+        the middle of a hand-over).
         """
         w = self.world
-        if self._worker_away:
+        if self._worker_away and not self._hand_over_contact():
             x, y, yaw = w.robot.base_pose()
             xn, yn = self._station(self.n)
             facing_desk = abs(wrap_angle(yaw - FACE_DESK_YAW)) < 0.5
@@ -642,6 +696,12 @@ class Skills:
                 w.robot.set_base_velocity(-0.15, 0.0, 0.0)
                 return
         w.robot.set_base_velocity(0.0, 0.0, 0.0)
+
+    def _hand_over_contact(self) -> bool:
+        """The robot's hand and her pads touch the same item (a hand-over under way): backing
+        off then would pull it out of her fingers (the head check may miss her meanwhile)."""
+        w = self.world
+        return any(w.hand_touches(i) and w.worker_pads_touch(i) for i in w.items())
 
     def worker_seen_changed(self, seen: bool) -> None:
         """The executive's head check noticed the worker leave (False) or come back (True)."""

@@ -155,7 +155,10 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
     after = [r for r in tape.records if r.time > 100.0]
     assert any(r.inputs["RS"] != 3 for r in after), [r.inputs["RS"] for r in after]
     paused = [r for r in tape.records if r.paused > 40.0]
-    assert len(paused) == 1 and "take completed work" in tape.records[paused[0].step - 1].action
+    assert len(paused) == 1  # one step waited out her break
+    # she took the work she was holding out back to leave: the robot's hand stopped short of
+    # it (it does not follow it onto her desk) and that visit's pickup ended without it
+    assert any(k == "pickup" and "took" in t and "back" in t for k, t, _ in tape.events)
     texts = [t for k, t, _ in tape.events if k == "worker"]
     assert "worker absent: waiting" in texts and "worker present: resuming" in texts
 

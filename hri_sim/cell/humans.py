@@ -214,6 +214,7 @@ class Person:
         self._visit = 0
         self.next_random = self._draw_gap(0.0)
         self._approach = False  # the robot is driving toward her cell (intrusion fault)
+        self._long = False  # the last dwell drawn was a long stop (a fault)
         self._intrude_after = 0.0
         self.started: list[tuple[float, Route]] = []  # (time, route) of each walk begun
 
@@ -229,10 +230,8 @@ class Person:
 
     def _dwell(self) -> float:
         p = self.params
-        if p.long_prob > 0 and self.rng.random() < p.long_prob:
-            lo, hi = p.long_dwell
-        else:
-            lo, hi = p.dwell
+        self._long = p.long_prob > 0 and self.rng.random() < p.long_prob
+        lo, hi = p.long_dwell if self._long else p.dwell
         return float(self.rng.uniform(lo, hi)) if hi > lo else float(lo)
 
     def _cell_point(self, cell: int, jitter: bool = True) -> tuple[float, float]:
@@ -249,7 +248,10 @@ class Person:
                    ) -> Route:
         """A walk of the given kind about `cell`, from where the person stands now."""
         speed = self._speed()
+        self._long = False
         d = self._dwell() if dwell is None or math.isnan(dwell) else float(dwell)
+        if self._long:  # the fault: she stays, whoever comes (she does not make way)
+            reason = "fault: a long stop"
         cx, cy = self._cell_point(cell)
         if kind == "cross":  # straight over, a short pause in the middle
             pts = (Waypoint(cx, cy, 0.1 * d), self._off(cx, -self.side))
@@ -362,10 +364,12 @@ class Person:
               robot_v: Sequence[float] = (0.0, 0.0)) -> bool:
         route = self.route
         assert route is not None
-        if (route.kind not in ("back off", "intrude") and (self._dwell_left > 0 or self._waited > 0)
+        if (route.kind not in ("back off", "intrude") and not route.reason.startswith("fault")
+                and (self._dwell_left > 0 or self._waited > 0)
                 and self._robot_closing_in(robot_xy, robot_v)):
             # standing in the corridor (or waiting), she keeps her personal space: the robot
-            # coming closer than `clearance`, she makes way, as people do
+            # coming closer than `clearance`, she makes way, as people do (not the faults: a
+            # long stop stays, an intruder stays in its way)
             self._step_aside(robot_xy, route)
             route = self.route
         if self._dwell_left > 0:

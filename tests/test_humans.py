@@ -90,7 +90,8 @@ def test_a_standing_person_makes_way_for_the_robot_coming_close() -> None:
     is closer than her clearance she steps out of the corridor, on the side away from it
     (a robot that drives blind into her must not find her standing still, issue 13)."""
     cx, cy = LAYOUT.station_xy(1)
-    p = _person(visits=((0.0, 1, 60.0),), speed=(1.3, 1.3))
+    p = _person(speed=(1.3, 1.3))
+    p.begin(p.make_route("stop", 1, "random", 60.0))  # a walk of her own (a long stop)
     for _ in range(50):  # walks in, stands
         p.step(DT, FAR, STILL)
     assert p.route is not None and p.route.kind == "stop" and LAYOUT.cell_of(p.x, p.y) == 1
@@ -104,7 +105,8 @@ def test_a_standing_person_makes_way_for_the_robot_coming_close() -> None:
     assert p.started[-1][1].kind == "stop"
     assert p.y < 0 and abs(p.y - LAYOUT.station_xy(0)[1]) == pytest.approx(LAYOUT.park_distance)
     assert dmin > p.params.clearance - 0.22 * DT - 1e-9  # one tick of the robot's approach
-    q = _person(visits=((0.0, 1, 60.0),), speed=(1.3, 1.3))
+    q = _person(speed=(1.3, 1.3))
+    q.begin(q.make_route("stop", 1, "random", 60.0))
     for _ in range(50):
         q.step(DT, FAR, STILL)
     rx = q.x + 2.0
@@ -113,6 +115,14 @@ def test_a_standing_person_makes_way_for_the_robot_coming_close() -> None:
         rx -= v * DT
         q.step(DT, (rx, q.y), (-v, 0.0))
     assert q.route is not None and q.route.kind == "stop"
+    s = _person(visits=((0.0, 1, 60.0),), speed=(1.3, 1.3))  # a scripted visit blocks the way
+    for _ in range(50):
+        s.step(DT, FAR, STILL)
+    rx = s.x + 2.0
+    for _ in range(60):
+        rx -= 0.22 * DT
+        s.step(DT, (rx, s.y + 0.1), (-0.22, 0.0))
+    assert s.route is not None and s.route.kind == "stop"
 
 
 def test_intrusion_fault_walks_into_the_robots_way() -> None:

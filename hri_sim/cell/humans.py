@@ -59,8 +59,9 @@ class PersonParams:
     robot's plan or of the spec's assumptions. The only thing they perceive is the robot's body,
     which they do not walk into (they keep `clearance` from its centre, wait, and after
     `patience` seconds give up the route and step back out of the corridor); standing or
-    waiting in the corridor, they step out of it, on the side away from the robot, when the
-    robot moves closer than `clearance` (they keep their personal space, as people do).
+    waiting in the corridor on a walk of their own (not a scripted visit or a fault), they step
+    out of it, on the side away from the robot, when the robot moves closer than `clearance`
+    (they keep their personal space, as people do).
 
     Attributes:
         speed: Range (lo, hi) of walking speeds (m/s) drawn per route (default: comfortable gait
@@ -364,12 +365,13 @@ class Person:
               robot_v: Sequence[float] = (0.0, 0.0)) -> bool:
         route = self.route
         assert route is not None
-        if (route.kind not in ("back off", "intrude") and not route.reason.startswith("fault")
+        if (route.kind not in ("back off", "intrude") and route.reason == "random"
                 and (self._dwell_left > 0 or self._waited > 0)
                 and self._robot_closing_in(robot_xy, robot_v)):
             # standing in the corridor (or waiting), she keeps her personal space: the robot
-            # coming closer than `clearance`, she makes way, as people do (not the faults: a
-            # long stop stays, an intruder stays in its way)
+            # coming closer than `clearance`, she makes way, as people do; not on a scripted
+            # visit (the scenario's crossings: she blocks the corridor as the experiment
+            # asks) nor in a fault (a long stop stays, an intruder stays in its way)
             self._step_aside(robot_xy, route)
             route = self.route
         if self._dwell_left > 0:

@@ -164,9 +164,9 @@ def test_break_during_the_pickup_waits_and_resumes() -> None:
 
 
 @pytest.mark.xfail(strict=True, reason="known weakness (issue 12 note): after a break that "
-                   "interrupts her offer, the item she lets go into the robot's still-open "
-                   "fingers is not held when they close; she takes it back and the pickup of "
-                   "that visit fails (the robot is free to go; the monitors report the world)")
+                   "interrupts her offer, she takes the work back to leave and the robot's "
+                   "hand stops short of it; the pickup of that visit ends without it (the "
+                   "robot is free to go; the monitors report the world)")
 def test_the_pickup_interrupted_by_a_break_completes_after_it() -> None:
     sc = loads("[worker]\ninitial_backlog_percent = 30.0\n"
                "breaks = [{ start = 52.0, duration = 60.0 }]\n", "break_at_pickup.toml")

@@ -59,8 +59,9 @@ class PersonParams:
     robot's plan or of the spec's assumptions. The only thing they perceive is the robot's body,
     which they do not walk into (they keep `clearance` from its centre, wait, and after
     `patience` seconds give up the route and step back out of the corridor); standing or
-    waiting in the corridor, they step out of it, on the side away from the robot, when the
-    robot moves closer than `clearance` (they keep their personal space, as people do).
+    waiting in the corridor on a walk of their own (not a scripted visit or a fault), they step
+    out of it, on the side away from the robot, when the robot moves closer than `clearance`
+    (they keep their personal space, as people do).
 
     Attributes:
         speed: Range (lo, hi) of walking speeds (m/s) drawn per route (default: comfortable gait
@@ -214,6 +215,7 @@ class Person:
         self._visit = 0
         self.next_random = self._draw_gap(0.0)
         self._approach = False  # the robot is driving toward her cell (intrusion fault)
+        self._long = False  # the last dwell drawn was a long stop (a fault)
         self._intrude_after = 0.0
         self.started: list[tuple[float, Route]] = []  # (time, route) of each walk begun
 
@@ -229,10 +231,8 @@ class Person:
 
     def _dwell(self) -> float:
         p = self.params
-        if p.long_prob > 0 and self.rng.random() < p.long_prob:
-            lo, hi = p.long_dwell
-        else:
-            lo, hi = p.dwell
+        self._long = p.long_prob > 0 and self.rng.random() < p.long_prob
+        lo, hi = p.long_dwell if self._long else p.dwell
         return float(self.rng.uniform(lo, hi)) if hi > lo else float(lo)
 
     def _cell_point(self, cell: int, jitter: bool = True) -> tuple[float, float]:
@@ -249,7 +249,10 @@ class Person:
                    ) -> Route:
         """A walk of the given kind about `cell`, from where the person stands now."""
         speed = self._speed()
+        self._long = False
         d = self._dwell() if dwell is None or math.isnan(dwell) else float(dwell)
+        if self._long:  # the fault: she stays, whoever comes (she does not make way)
+            reason = "fault: a long stop"
         cx, cy = self._cell_point(cell)
         if kind == "cross":  # straight over, a short pause in the middle
             pts = (Waypoint(cx, cy, 0.1 * d), self._off(cx, -self.side))
@@ -362,10 +365,13 @@ class Person:
               robot_v: Sequence[float] = (0.0, 0.0)) -> bool:
         route = self.route
         assert route is not None
-        if (route.kind not in ("back off", "intrude") and (self._dwell_left > 0 or self._waited > 0)
+        if (route.kind not in ("back off", "intrude") and route.reason == "random"
+                and (self._dwell_left > 0 or self._waited > 0)
                 and self._robot_closing_in(robot_xy, robot_v)):
             # standing in the corridor (or waiting), she keeps her personal space: the robot
-            # coming closer than `clearance`, she makes way, as people do
+            # coming closer than `clearance`, she makes way, as people do; not on a scripted
+            # visit (the scenario's crossings: she blocks the corridor as the experiment
+            # asks) nor in a fault (a long stop stays, an intruder stays in its way)
             self._step_aside(robot_xy, route)
             route = self.route
         if self._dwell_left > 0:

@@ -137,15 +137,18 @@ class Clerk:
 
     def _counter_items(self) -> list[str]:
         w = self.world
-        return [n for n in w.items() if w.item_place(n) == "counter" and w.item_on_counter(n)]
+        places = w.item_places()  # one look for all items (the same as item_place each)
+        return [n for n in w.items() if places[n] == "counter" and w.item_on_counter(n)]
 
     def _stock_items(self) -> list[str]:
         w = self.world
-        return [n for n in w.items() if w.item_place(n) == "stock"]
+        places = w.item_places()
+        return [n for n in w.items() if places[n] == "stock"]
 
     def _satchel_items(self) -> list[str]:
         w = self.world
-        return [n for n in w.items() if w.item_place(n) == "satchel"]
+        places = w.item_places()
+        return [n for n in w.items() if places[n] == "satchel"]
 
     def _free_stock_slot(self) -> tuple[float, float] | None:
         c = self.world.stock_position()

@@ -153,9 +153,57 @@ class ItemsMixin:
         cache[id(parts)] = (parts, dict(parts), role, names)
         return role, names
 
+    def _hand_touches(self) -> tuple[dict[str, set[str]], dict[str, set[str]],
+                                     dict[str, set[str]]]:
+        """`_touching` of the robot's fingers, her pads and the clerk's pads now, in one pass
+        over the contacts, remembered for the geom pairs in contact (all three depend on them
+        alone). Each map is what `_touching` gives for its parts (the same items, names and
+        order). The maps are shared between callers until the contacts change: read only."""
+        d = self.data
+        n = int(d.ncon)
+        if n == 0:
+            return {}, {}, {}
+        geom = d.contact.geom[:n]
+        key = geom.tobytes()
+        memo = self.__dict__.get("_hand_touch_memo")
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        role, parts = self._hand_roles()
+        r = role[geom]  # (n, 2): part k -> k + 1, item k -> -(k + 1), else 0
+        hits = (r[:, 0] * r[:, 1] < 0).nonzero()[0]
+        out: tuple[dict[str, set[str]], ...] = ({}, {}, {})
+        if hits.size:
+            items = self._item_order
+            for a, b in r[hits].tolist():
+                part, item = (a, b) if a > 0 else (b, a)
+                which, name = parts[part - 1]
+                out[which].setdefault(items[-item - 1], set()).add(name)
+        touches = (out[0], out[1], out[2])
+        self.__dict__["_hand_touch_memo"] = (key, touches)
+        return touches
+
+    def _hand_roles(self) -> tuple[np.ndarray, list[tuple[int, str]]]:
+        """Per-geom table for `_hand_touches`: items as in `_contact_roles`, the parts of the
+        fingers (0), her pads (1) and the clerk's pads (2) numbered one after the other."""
+        cached = self.__dict__.get("_hand_roles_cache")
+        if cached is not None:
+            return cached
+        maps = (self._fingers, self._pad_of, self._clerk.pads)  # type: ignore[attr-defined]
+        role, _ = self._contact_roles({})
+        role = role.copy()
+        parts: list[tuple[int, str]] = []
+        for which, m in enumerate(maps):
+            for g, name in m.items():
+                if role[g] != 0:
+                    raise ValueError(f"geom {g} ({name!r}) is an item's or another hand's part")
+                parts.append((which, name))
+                role[g] = len(parts)
+        self.__dict__["_hand_roles_cache"] = (role, parts)
+        return role, parts
+
     def _finger_touches(self) -> dict[str, set[str]]:
         """{item: names of the robot's hand geoms ("l", "r", "palm") touching it} now."""
-        return self._touching(self._fingers)
+        return self._hand_touches()[0]
 
     def gripper_holds(self, item: str) -> bool:
         """Whether both fingers touch `item` and it lies between them (a friction grasp)."""
@@ -495,12 +543,19 @@ class ItemsMixin:
         """What `item_place` asks of the whole cell, once for any number of items: the
         kinematics, the gripper's item, her pads' and the clerk's pads' contacts, the frames
         of the satchel and of the three tops."""
-        d = self.data
-        mujoco.mj_kinematics(self.model, d)
+        d, m = self.data, self.model
+        mujoco.mj_kinematics(m, d)
         tray = self.robot.index.tray_body
-        tops = tuple((self._top_frame(top), place) for top, place in (
-            (self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
-            (self.index.desk_top, "desk")))
+        tops = self.__dict__.get("_fixed_tops")
+        if tops is None:
+            tops = tuple((self._top_frame(top), place) for top, place in (
+                (self.index.counter_top, "counter"), (self._clerk.stock_top, "stock"),
+                (self.index.desk_top, "desk")))
+            bodies = [int(m.geom_bodyid[top]) for top in (
+                self.index.counter_top, self._clerk.stock_top, self.index.desk_top)]
+            if all(int(m.body_weldid[b]) == 0 and int(m.body_mocapid[b]) < 0 for b in bodies):
+                # fixed to the world: the kinematics always give them these frames
+                self.__dict__["_fixed_tops"] = tops
         return _PlaceContext(self.holding(), self._pad_touches(), self._clerk_touches(),
                              _Frame(d.xpos[tray].tolist(), d.xmat[tray].tolist(), []), tops)
 
@@ -570,13 +625,19 @@ class ItemsMixin:
     def set_clerk_targets(self, targets: Mapping[str, float]) -> None:
         """Sets the clerk's joint servo targets: x, y, z (m), yaw (rad), pad_a (m; pad_b is
         linked to it and mirrors it)."""
-        c = self._clerk
+        servos = self.__dict__.get("_clerk_servos")
+        if servos is None:  # {joint: (actuator, ctrl low, ctrl high)}, looked up once
+            rng = self.model.actuator_ctrlrange
+            servos = {k: (a, float(rng[a][0]), float(rng[a][1]))
+                      for k, a in self._clerk.actuator.items()}
+            self.__dict__["_clerk_servos"] = servos
+        ctrl = self.data.ctrl
         for k, v in targets.items():
-            a = c.actuator.get(k)
-            if a is None:
-                raise KeyError(f"the clerk has no joint servo {k!r}; known: {sorted(c.actuator)}")
-            lo, hi = self.model.actuator_ctrlrange[a]
-            self.data.ctrl[a] = min(max(float(v), float(lo)), float(hi))
+            s = servos.get(k)
+            if s is None:
+                raise KeyError(f"the clerk has no joint servo {k!r}; known: {sorted(servos)}")
+            a, lo, hi = s
+            ctrl[a] = min(max(float(v), lo), hi)
 
     def clerk_grip_position(self) -> np.ndarray:
         """World position (m) of the clerk's grip point (between its pads)."""
@@ -585,7 +646,7 @@ class ItemsMixin:
 
     def _clerk_touches(self) -> dict[str, set[str]]:
         """{item: the clerk's pads touching it} now, by contact."""
-        return self._touching(self._clerk.pads)
+        return self._hand_touches()[2]
 
     def clerk_holds(self, name: str) -> bool:
         """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""

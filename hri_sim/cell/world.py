@@ -466,7 +466,7 @@ class World(ItemsMixin):
 
     def _pad_touches(self) -> dict[str, set[str]]:
         """{item: her pads ("a", "b") touching it} now, by contact."""
-        return self._touching(self._pad_of)
+        return self._hand_touches()[1]
 
     def worker_pads_touch(self, item: str | None = None) -> bool:
         """Whether one of her pads touches `item` (any item when None)."""

@@ -63,6 +63,26 @@ COMMAND_PERIOD = 0.1
 robot's controllers run at least at 10 Hz however `World.step` is called."""
 
 
+def _lapack_solve() -> Any:
+    """numpy's own LAPACK kernel behind ``np.linalg.solve`` for one right-hand side (the same
+    arithmetic, without the wrapper's checks: ~10 us a call), else ``np.linalg.solve``. Only
+    for systems known to be regular (`_WorkerArm.solve`'s damped one is positive definite)."""
+    try:
+        from numpy.linalg import _umath_linalg  # type: ignore[attr-defined]
+
+        kernel = _umath_linalg.solve1
+    except (ImportError, AttributeError):  # pragma: no cover - another numpy layout
+        return np.linalg.solve
+
+    def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return kernel(a, b, signature="dd->d")
+
+    return solve
+
+
+_solve = _lapack_solve()
+
+
 def _yaw_quat(yaw: float) -> np.ndarray:
     return np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
 
@@ -190,7 +210,7 @@ class _WorkerArm:
             jac[:3] = jacp[:, cols]
             np.multiply(jacr[:, cols], 0.15, out=jac[3:])
             e = np.concatenate((e_pos, 0.15 * e_rot))
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + self._damping, e)
+            dq = jac.T @ _solve(jac @ jac.T + self._damping, e)
             dq *= min(1.0, 0.2 / max(1e-9, float(np.abs(dq).max())))
             q = arm + dq
             np.maximum(q, self._lo, out=q)

@@ -484,11 +484,12 @@ class ItemsMixin:
         return _Frame(d.geom_xpos[top].tolist(), d.geom_xmat[top].tolist(),
                       self.model.geom_size[top].tolist())
 
-    def _lies_on(self, name: str, top: _Frame) -> bool:
+    def _lies_on(self, name: str, top: _Frame, at: list[float] | None = None) -> bool:
         """The item's frame inside the top's outline and its lowest corner within [-1, 1.5] cm
-        of the top's surface (positions as they are)."""
+        of the top's surface (positions as they are; `at`: the item body's position, when the
+        caller has it)."""
         d = self.data
-        lx, ly, _ = top.local(d.xpos[self.index.item_body[name]].tolist())
+        lx, ly, _ = top.local(d.xpos[self.index.item_body[name]].tolist() if at is None else at)
         hx, hy, hz = top.half
         if not (abs(lx) <= hx and abs(ly) <= hy):
             return False
@@ -563,14 +564,18 @@ class ItemsMixin:
         if context.held == name:
             return "gripper"
         d = self.data
-        if self._worker_pinches(name, context.pads, d.site_xpos[self.index.worker_grip_site]):
+        # (a hand pinches only an item its pads touch: the site is looked up only then)
+        if name in context.pads and self._worker_pinches(
+                name, context.pads, d.site_xpos[self.index.worker_grip_site]):
             return "worker_hand"
-        if self._clerk_pinches(name, context.clerk_pads, d.site_xpos[self._clerk.grip_site]):
+        if name in context.clerk_pads and self._clerk_pinches(
+                name, context.clerk_pads, d.site_xpos[self._clerk.grip_site]):
             return "clerk_hand"
         if self._in_satchel(name, context.tray):
             return "satchel"
+        at = d.xpos[self.index.item_body[name]].tolist()
         for top, place in context.tops:
-            if self._lies_on(name, top):
+            if self._lies_on(name, top, at):
                 return place
         adr = self.index.item_qpos[name]
         if float(d.qpos[adr + 2]) < 0.2:

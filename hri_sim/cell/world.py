@@ -416,8 +416,12 @@ class World(ItemsMixin):
         if n == 0:
             return False
         g = self.data.contact.geom[:n]
-        r, h = self._robot_geoms, self._human_geoms
-        return bool(np.any((r[g[:, 0]] & h[g[:, 1]]) | (r[g[:, 1]] & h[g[:, 0]])))
+        pair = self.__dict__.get("_robot_person_pair")
+        if pair is None:  # pair[g1, g2]: one of the two is the robot's, the other a person's
+            r, h = self._robot_geoms, self._human_geoms
+            pair = (r[:, None] & h[None, :]) | (h[:, None] & r[None, :])
+            self.__dict__["_robot_person_pair"] = pair
+        return bool(pair[g[:, 0], g[:, 1]].any())
 
     def robot_person_contact_pairs(self) -> list[tuple[str, str]]:
         """(robot geom, person geom) names of every robot-person contact now."""

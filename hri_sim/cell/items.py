@@ -326,7 +326,7 @@ class ItemsMixin:
 
     def set_item_pose(self, name: str, pos: np.ndarray | tuple[float, float, float],
                       quat: np.ndarray | tuple[float, ...] = (1.0, 0.0, 0.0, 0.0)) -> None:
-        """Teleports an item (releasing all its welds) and stops it.
+        """Teleports an item and stops it (no item is ever welded: `WELD_KINDS` is empty).
 
         Set-up only: after `reset` every call is counted in `teleports` (the episode summary's
         ``teleports``), since nothing but physics should move an item.
@@ -335,8 +335,6 @@ class ItemsMixin:
         if not self._resetting:
             self.teleports += 1
             self.teleport_log.append((round(self.time, 6), name))
-        for k in _WELD_KINDS:
-            self.data.eq_active[self.index.weld[(k, name)]] = 0
         q, v = self.index.item_qpos[name], self.index.item_dof[name]
         self.data.qpos[q:q + 3] = pos
         self.data.qpos[q + 3:q + 7] = np.asarray(quat, dtype=float) / np.linalg.norm(quat)

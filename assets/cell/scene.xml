@@ -307,7 +307,7 @@
                 <joint name="worker/wrist" class="worker/worker" pos="0.059999999999999998 0 0" range="-1.7 1"/>
                 <joint name="worker/twist" class="worker/worker" axis="1 0 0" range="-1.8999999999999999 1.8999999999999999"/>
                 <inertial pos="0 0 0" mass="0.40000000000000002" diaginertia="0.001 0.001 0.001"/>
-                <geom name="worker/palm_right" class="worker/worker" type="box" size="0.059999999999999998 0.044999999999999998 0.012" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
+                <geom name="worker/palm_right" class="worker/worker" type="box" size="0.059999999999999998 0.040000000000000001 0.012" rgba="0.84999999999999998 0.69999999999999996 0.59999999999999998 1"/>
                 <site name="worker/hand_site" class="worker/" group="5" pos="0 0 0.012" size="0.02"/>
                 <site name="worker/grip_site" class="worker/" group="5" pos="-0.10000000000000001 0 0" size="0.014999999999999999"/>
                 <body name="worker/pad_a" pos="-0.10000000000000001 0 0.11" gravcomp="1">

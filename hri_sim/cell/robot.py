@@ -269,13 +269,13 @@ class Robot:
         goal = np.minimum(np.maximum(self._servo_target, q - self._servo_guard),
                           q + self._servo_guard)
         vmax = COMMAND_MARGIN * self._servo_vmax
-        v = np.clip((goal - act) / dt, -vmax, vmax)
+        v = ((goal - act) / dt).clip(-vmax, vmax)  # (np.clip's own method: no dispatch)
         # Velocity feedback: a joint pushed along faster than the margin (the arm's swing
         # loading the lift, say) gets its set-point slowed in that direction.
         qd = d.qvel[self._vel_dof]
         over = np.abs(qd) / self._servo_vmax - COMMAND_MARGIN
         slow = (over > 0.0) & (qd * v > 0.0)
-        v = np.where(slow, v * np.clip(1.0 - 10.0 * over, 0.0, 1.0), v)
+        v = np.where(slow, v * (1.0 - 10.0 * over).clip(0.0, 1.0), v)
         d.ctrl[self._servo_ctrl] = v
         a = (self._base_cmd - d.act[self._base_act]) / dt
         lin = math.hypot(a[0], a[1])

@@ -199,17 +199,18 @@ class _WorkerArm:
             x0, x1, x2, z0, z1, z2 = r[0], r[3], r[6], r[2], r[5], r[8]
             p0, p1, p2 = wz if z0 * w0 + z1 * w1 + z2 * w2 >= 0 else wz_neg
             s0, s1, s2 = sp.tolist()
-            e_pos = np.array((g0 - s0, g1 - s1, g2 - s2))
-            e_rot = np.array((0.5 * ((x1 * wx2 - x2 * wx1) + (z1 * p2 - z2 * p1)),
-                              0.5 * ((x2 * wx0 - x0 * wx2) + (z2 * p0 - z0 * p2)),
-                              0.5 * ((x0 * wx1 - x1 * wx0) + (z0 * p1 - z1 * p0))))
+            ep = (g0 - s0, g1 - s1, g2 - s2)
+            er = (0.5 * ((x1 * wx2 - x2 * wx1) + (z1 * p2 - z2 * p1)),
+                  0.5 * ((x2 * wx0 - x0 * wx2) + (z2 * p0 - z0 * p2)),
+                  0.5 * ((x0 * wx1 - x1 * wx0) + (z0 * p1 - z1 * p0)))
+            e_pos, e_rot = np.array(ep), np.array(er)
             err = math.sqrt(e_pos.dot(e_pos)) + 0.05 * math.sqrt(e_rot.dot(e_rot))
             if err < 0.002 or moved < IK_SETTLED:
                 break
             mujoco.mj_jacSite(m, d, jacp, jacr, self._site)
             jac[:3] = jacp[:, cols]
             np.multiply(jacr[:, cols], 0.15, out=jac[3:])
-            e = np.concatenate((e_pos, 0.15 * e_rot))
+            e = np.array((*ep, 0.15 * er[0], 0.15 * er[1], 0.15 * er[2]))  # (e_pos, 0.15 e_rot)
             dq = jac.T @ _solve(jac @ jac.T + self._damping, e)
             dq *= min(1.0, 0.2 / max(1e-9, float(np.abs(dq).max())))
             q = arm + dq

@@ -263,6 +263,8 @@ class ItemsMixin:
 
     def _judge_held(self, held: str | None) -> str | None:
         touches = self._finger_touches()
+        if not touches:  # no finger touches an item: nothing is held (most of the time)
+            return None
         hand = self.robot.hand_position()
         if held is not None:
             t = touches.get(held, set())

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import pickle
@@ -312,3 +313,24 @@ def test_drop_off_tries_are_counted_from_the_trace():
                   "max_actuator_force_ratio": 0.9, "first_tries": 4, "first_failed": 2,
                   "retries": 2, "retries_failed": 1, "p_not_s_first": 0.5, "p_not_s_retry": 0.5,
                   "at_most_two_tries_held": 0.5, "items_lost": 1}
+
+
+def test_out_of_bounds_lines_name_the_first_contact_only_when_there_was_one():
+    s, _ = run_campaign(RANDOMIZED, 2, seed=11, workers=1, abstract=True)
+    episode = {"seed": 7, "joint_limit_ratio": 0.98, "joint_limit_joint": "base (planar)",
+               "robot_person_contacts": 0, "first_contact": None, "teleports": 0,
+               "items_lost": 1, "replay": "hri-sim run X --seed 7 --duration 600"}
+    touched = {**episode, "seed": 8, "robot_person_contacts": 3,
+               "first_contact": {"time": 12.5,
+                                 "pairs": [["hsrb/torso_collision", "worker/palm_right"]]}}
+    physics = {"teleports": 0, "teleports_max": 0, "joint_limit_ratio": 0.98,
+               "max_actuator_force_ratio": 1.0, "items_lost": 1, "first_tries": 0,
+               "first_failed": 0, "retries": 0, "retries_failed": 0, "p_not_s_first": None,
+               "p_not_s_retry": None, "at_most_two_tries_held": None,
+               "episodes_out_of_bounds": [episode, touched]}
+    lines = [x for x in format_table(dataclasses.replace(s, physics=physics)).splitlines()
+             if "OUT OF BOUNDS" in x]
+    assert "seed 7" in lines[0] and "0 contact ticks, 0 teleports, 1 items lost" in lines[0]
+    assert "None" not in lines[0]
+    assert "3 contact ticks (first at 12.5 s: [['hsrb/torso_collision', 'worker/palm_right']])" \
+        in lines[1]

@@ -575,13 +575,13 @@ def format_table(summary: CampaignSummary) -> str:
             f"joint limit ratio {_ratio(ph['joint_limit_ratio'])}, actuator force ratio "
             f"{_ratio(ph['max_actuator_force_ratio'])}; items lost {ph['items_lost']}")
         for e in ph.get("episodes_out_of_bounds", [])[:_MAX_FAILURES]:
-            contact = e["first_contact"] or {}
+            contact = e["first_contact"]
+            first = (f" (first at {contact['time']} s: {contact['pairs']})" if contact else "")
             lines.append(
                 f"  OUT OF BOUNDS seed {e['seed']}: joint limit ratio "
                 f"{_ratio(e['joint_limit_ratio'])} ({e['joint_limit_joint']}), "
-                f"{e['robot_person_contacts']} contact ticks (first at {contact.get('time')} s: "
-                f"{contact.get('pairs')}), {e['teleports']} teleports, {e['items_lost']} items "
-                f"lost  -> replay: {e['replay']}")
+                f"{e['robot_person_contacts']} contact ticks{first}, {e['teleports']} teleports, "
+                f"{e['items_lost']} items lost  -> replay: {e['replay']}")
         lines.append(
             f"  drop-off: P(not S) {_rate(ph['p_not_s_first'])} of {ph['first_tries']} first "
             f"tries, {_rate(ph['p_not_s_retry'])} of {ph['retries']} retries; at most two "

@@ -296,8 +296,10 @@ def test_person_and_worker_params_map_the_scenario() -> None:
     assert got == {"person_1": (1, ((40.0, 1), (420.0, 1), (1420.0, 1))),
                    "person_2": (2, ((130.0, 2), (610.0, 2), (1100.0, 2)))}
     dwells = {n: tuple(d for *_, d in p.visits) for n, (_, p) in people.items()}
-    assert all(math.isnan(d) for d in dwells["person_1"])  # drawn from [people] dwell
-    assert dwells["person_2"] == (10.0, 10.0, 10.0)  # the scenario's own stops at cell 2
+    # the scenario's own stops (10 s: each spans a spec step)
+    assert dwells == {"person_1": (10.0, 10.0, 10.0), "person_2": (10.0, 10.0, 10.0)}
+    unset = person_params(loads("[people]\ncrossings = [{cell = 1, time = 5.0}]\n", "u.toml"))
+    assert math.isnan(unset["person_1"][1].visits[0][2])  # drawn from [people] dwell
     assert all(p.long_prob == 0 == p.intrude_prob and p.rate == 0 for _, p in people.values())
     assert worker_params(sc, 1800.0).breaks == ((780.0, 180.0),)
     shared = loads("[cell]\npeople = ['a', 'b', 'c']\n[people]\nrate_per_step = 0.1\n"

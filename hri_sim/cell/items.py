@@ -656,16 +656,16 @@ class ItemsMixin:
     def clerk_holds(self, name: str) -> bool:
         """Whether both of the clerk's pads touch `name` near its grip point (a friction grip)."""
         self._item_geoms(name)
-        touches = self._clerk_touches()
-        if {"a", "b"} - touches.get(name, set()):
-            return False
-        return self._clerk_pinches(name, touches, self.clerk_grip_position())
+        return self._clerk_pinches(name, self._clerk_touches())
 
     def _clerk_pinches(self, name: str, touches: Mapping[str, set[str]],
-                       grip: np.ndarray) -> bool:
-        """`clerk_holds` given the clerk's pad contacts and its grip point."""
+                       grip: np.ndarray | None = None) -> bool:
+        """`clerk_holds` given the clerk's pad contacts and its grip point (None: now, looked
+        up only once both pads touch)."""
         if {"a", "b"} - touches.get(name, set()):
             return False
+        if grip is None:
+            grip = self.clerk_grip_position()
         return bool(np.linalg.norm(self.item_position(name) - grip) <= 0.2)
 
     def clerk_touches_robot(self) -> bool:

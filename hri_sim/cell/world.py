@@ -273,6 +273,9 @@ class World(ItemsMixin):
         self._worker_hand_body = int(hand) if hand >= 0 else self.index.person_body[
             self.layout.worker]
         self._human_geoms = np.array([n.startswith(humans) for n in names])
+        r, h = self._robot_geoms, self._human_geoms
+        # pair[g1, g2]: one of the two geoms is the robot's, the other a person's
+        self._robot_person_pair = (r[:, None] & h[None, :]) | (h[:, None] & r[None, :])
         wp = f"{self.layout.worker}/"
         self._worker_qpos = {j: int(self.model.jnt_qposadr[robot_mod._id(self.model, "joint",
                                                                           wp + j)])
@@ -417,12 +420,7 @@ class World(ItemsMixin):
         if n == 0:
             return False
         g = self.data.contact.geom[:n]
-        pair = self.__dict__.get("_robot_person_pair")
-        if pair is None:  # pair[g1, g2]: one of the two is the robot's, the other a person's
-            r, h = self._robot_geoms, self._human_geoms
-            pair = (r[:, None] & h[None, :]) | (h[:, None] & r[None, :])
-            self.__dict__["_robot_person_pair"] = pair
-        return bool(pair[g[:, 0], g[:, 1]].any())
+        return bool(self._robot_person_pair[g[:, 0], g[:, 1]].any())
 
     def robot_person_contact_pairs(self) -> list[tuple[str, str]]:
         """(robot geom, person geom) names of every robot-person contact now."""
@@ -501,16 +499,16 @@ class World(ItemsMixin):
     def worker_holds(self, item: str) -> bool:
         """Whether she pinches `item`: both pads touch it, near her grip site (no weld)."""
         self._item_geoms(item)
-        touches = self._pad_touches()
-        if {"a", "b"} - touches.get(item, set()):
-            return False
-        return self._worker_pinches(item, touches, self.worker_grip_position())
+        return self._worker_pinches(item, self._pad_touches())
 
     def _worker_pinches(self, item: str, touches: Mapping[str, set[str]],
-                        grip: np.ndarray) -> bool:
-        """`worker_holds` given her pads' contacts and her grip site's position."""
+                        grip: np.ndarray | None = None) -> bool:
+        """`worker_holds` given her pads' contacts and her grip site's position (None: now,
+        looked up only once both pads touch)."""
         if {"a", "b"} - touches.get(item, set()):
             return False
+        if grip is None:
+            grip = self.worker_grip_position()
         d = np.linalg.norm(self.item_position(item) - grip)
         return bool(d <= WORKER_GRIP_RADIUS + self._half_height(item))
 

@@ -4,7 +4,7 @@ Usage::
 
     python scripts/bench_e2e.py [--slugs PATH] [--slugs-compiler PATH] [--rounds 3]
         [--families slugs work int] [--quick] [--policies] [--strategies]
-        [--out docs/bench_e2e.md] [--json FILE] [--workdir DIR]
+        [--out docs/bench_e2e.md] [--json FILE] [--workdir DIR] [--from-checkout | --ours CMD]
 
 Every case is a spec file; each round runs every case once with each tool as a separate process
 (rounds rotate the case order and alternate which tool goes first), measuring that process's
@@ -35,10 +35,14 @@ Slugs, while ours is timed from its own structured-format parser on. Without a S
 (``--slugs``, or ``slugs`` on PATH) the Slugs columns come from ``--recorded FILE`` (a JSON file
 written by an earlier run's ``--json``), marked as recorded.
 
-Our solver runs as ``python -m synthesis solve SPEC`` with this checkout first on PYTHONPATH
-(``--ours CMD`` to time another command, e.g. ``gr1-synth``). An untimed warm-up run of each case
-lets Python write its bytecode caches (the benchmark unsets PYTHONDONTWRITEBYTECODE for its
-children) and fills the file cache for both tools.
+Our solver runs as a user runs it: the ``gr1-synth`` console script of an installed copy of
+this checkout (:func:`installed_copy`: a wheel built from the checkout, installed into a fresh
+venv in the work folder, which sees the current environment's third-party packages). A
+development venv's editable install adds a start-up hook to every Python process (about 16 ms
+here); ``--from-checkout`` times ``python -m synthesis`` in the current venv with that hook,
+``--ours CMD`` any other command. Every process runs in the work folder. An untimed warm-up
+run of each case lets Python write its bytecode caches (the benchmark unsets
+PYTHONDONTWRITEBYTECODE for its children) and fills the file cache for both tools.
 
 ``--policies`` also times our solver under each BDD reordering policy (``--reorder adaptive``,
 ``always``, ``compile``) in the same rounds and reports adaptive / min(always, compile).
@@ -134,18 +138,21 @@ class Row:
 
 
 def timed(cmd: Sequence[str], *, env: dict[str, str] | None = None,
-          timeout: float = 3600.0) -> tuple[float, float, int, str, str]:
+          timeout: float = 3600.0, cwd: Path | None = None
+          ) -> tuple[float, float, int, str, str]:
     """Runs `cmd` in its own process; returns (CPU s, peak RSS MB, exit code, stdout, stderr).
 
-    The process is started with ``os.posix_spawn`` and reaped with ``os.wait4``, which returns
-    the rusage of exactly that child (user + system time, ``ru_maxrss``).
+    The process runs in `cwd` (the benchmark's work folder, so neither tool reads or writes
+    the caller's folder) and is reaped with ``os.wait4``, which returns the rusage of exactly
+    that child (user + system time, ``ru_maxrss``).
     """
     import tempfile
 
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
-        pid = os.posix_spawnp(cmd[0], list(cmd), env if env is not None else dict(os.environ),
-                              file_actions=[(os.POSIX_SPAWN_DUP2, out.fileno(), 1),
-                                            (os.POSIX_SPAWN_DUP2, err.fileno(), 2)])
+        child = subprocess.Popen(list(cmd), env=env if env is not None else dict(os.environ),
+                                 cwd=cwd, stdin=subprocess.DEVNULL, stdout=out, stderr=err)
+        pid = child.pid
+        child.returncode = 0  # reaped below by os.wait4; keeps Popen from waiting again
         start = time.monotonic()
         while True:
             done, status, usage = os.wait4(pid, os.WNOHANG)
@@ -167,6 +174,62 @@ def ours_env() -> dict[str, str]:
     env = dict(os.environ)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
+def installed_copy(workdir: Path) -> Path:
+    """Installs this checkout as a user gets it and returns its ``gr1-synth`` console script.
+
+    A development venv holds the project as an *editable* install, whose start-up hook (a
+    ``.pth`` file importing a meta-path finder, with ``importlib.metadata`` and ``pathlib``)
+    runs in every Python process of that venv, ``gr1-synth`` or not: about 16 ms CPU here, more
+    than Slugs' whole run on a small spec. A user's ``pip install hri-cell`` has no such hook.
+    So the benchmark builds a wheel of the checkout (``pip wheel --no-deps``), makes a fresh
+    venv in `workdir`, installs the wheel there the normal way (pip writes the console script,
+    as for a user) and lets that venv see the current environment's third-party packages (dd,
+    numpy, ...) through a plain path line in a ``.pth`` file (no import line, so no hook). The
+    copy is rebuilt on every run, so it is always the checkout's current code.
+    """
+    import sysconfig
+
+    venv, wheels = workdir / "venv", workdir / "wheel"
+    shutil.rmtree(venv, ignore_errors=True)
+    shutil.rmtree(wheels, ignore_errors=True)
+
+    def run(cmd: list[str]) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(cmd, capture_output=True, text=True, check=False)
+
+    steps = [
+        [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
+         "--wheel-dir", str(wheels), str(ROOT)],
+        [sys.executable, "-m", "venv", str(venv)],
+    ]
+    for cmd in steps:
+        done = run(cmd)
+        if done.returncode != 0:
+            raise SystemExit(f"bench_e2e: installing the checkout failed: {' '.join(cmd)}\n"
+                             f"{done.stderr.strip()[-2000:]}")
+    python = venv / "bin" / "python"
+    site = run([str(python), "-c", "import sysconfig; "
+                "print(sysconfig.get_paths()['purelib'])"]).stdout.strip()
+    here = sysconfig.get_paths()
+    deps = dict.fromkeys([here["purelib"], here["platlib"]])
+    Path(site, "_bench_e2e_deps.pth").write_text("\n".join(deps) + "\n", encoding="utf-8")
+    cmd = [str(python), "-m", "pip", "install", "--quiet", "--no-deps", "--no-index",
+           *map(str, sorted(wheels.glob("*.whl")))]
+    done = run(cmd)
+    script = venv / "bin" / "gr1-synth"
+    if done.returncode != 0 or not script.exists():
+        raise SystemExit(f"bench_e2e: installing the wheel failed: {' '.join(cmd)}\n"
+                         f"{done.stderr.strip()[-2000:]}")
+    return script
+
+
+def installed_env() -> dict[str, str]:
+    """The environment for the installed copy: nothing of the checkout on PYTHONPATH."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env.pop("PYTHONPATH", None)
     return env
 
 
@@ -351,7 +414,7 @@ def run_rounds(cases: Sequence[Case], tools: Sequence[Tool], rounds: int, timeou
         for tool in tools:
             cmd = tool.command(case, out_file)
             if cmd is not None:
-                timed(cmd, env=tool.env, timeout=timeout)
+                timed(cmd, env=tool.env, timeout=timeout, cwd=workdir)
     heavy: set[str] = set()
     for r in range(rounds):
         order = list(cases[r % len(cases):]) + list(cases[:r % len(cases)]) if cases else []
@@ -363,7 +426,8 @@ def run_rounds(cases: Sequence[Case], tools: Sequence[Tool], rounds: int, timeou
                 cmd = tool.command(case, out_file)
                 if cmd is None:
                     continue
-                cpu, rss, code, out, err = timed(cmd, env=tool.env, timeout=timeout)
+                cpu, rss, code, out, err = timed(cmd, env=tool.env, timeout=timeout,
+                                                 cwd=workdir)
                 verdict = "timeout" if code == -9 else tool.verdict(code, out, err)
                 row = rows.setdefault((tool.name, case.name), Row(tool.name, case.name,
                                                                    case.family))
@@ -506,7 +570,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--slugs", help="Slugs binary (default: `slugs` on PATH)")
     ap.add_argument("--slugs-compiler", help="Slugs' StructuredSlugsParser/compiler.py")
     ap.add_argument("--recorded", help="JSON of an earlier run: Slugs figures when no binary")
-    ap.add_argument("--ours", nargs="+", help="our command (default: python -m synthesis)")
+    ap.add_argument("--ours", nargs="+",
+                    help="our command (default: the gr1-synth script of an installed copy)")
+    ap.add_argument("--from-checkout", action="store_true",
+                    help="time `python -m synthesis` from this checkout in the current venv "
+                         "(pays a development venv's editable-install start-up hook)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--families", nargs="+", default=["slugs", "work", "int"],
                     choices=["slugs", "work", "int"])
@@ -528,14 +596,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--json", help="write all figures here")
     args = ap.parse_args(argv)
 
-    workdir = Path(args.workdir)
+    workdir = Path(args.workdir).resolve()  # children run there: every path made absolute
     workdir.mkdir(parents=True, exist_ok=True)
     slugs = args.slugs or shutil.which("slugs")
+    if slugs:
+        found = shutil.which(slugs)
+        if found is None:
+            ap.error(f"--slugs {slugs}: no such executable")
+        slugs = str(Path(found).resolve())
     compiler = find_compiler(slugs, args.slugs_compiler)
     cases: list[Case] = []
     notes: list[str] = []
     if "slugs" in args.families:
-        examples = Path(args.examples)
+        examples = Path(args.examples).resolve()
         if (examples / "expected.csv").exists():
             cases += slugs_cases(examples)
         else:
@@ -553,14 +626,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         keep = {"two_customer_waiter", "unrealizable_waiter", "water_reservoir", "networks"}
         cases = [c for c in cases if c.family != "slugs" or c.name in keep]
 
-    ours_argv = args.ours or [sys.executable, "-m", "synthesis"]
-    tools = [Tool("ours", ours_argv, env=ours_env())]
+    if args.ours:
+        ours_argv, env = list(args.ours), ours_env()
+    elif args.from_checkout:
+        ours_argv, env = [sys.executable, "-m", "synthesis"], ours_env()
+    else:
+        print("installing the checkout into a venv of its own ...", file=sys.stderr, flush=True)
+        ours_argv, env = [str(installed_copy(workdir))], installed_env()
+    tools = [Tool("ours", ours_argv, env=env)]
     if slugs:
         for case in cases:
             case.slugsin = slugsin_of(case, compiler, workdir)
         tools.append(Tool("slugs", [slugs], slugs=True))
     if args.policies:
-        tools += [Tool(f"ours-{p}", ours_argv, env=ours_env(), solve_args=["--reorder", p])
+        tools += [Tool(f"ours-{p}", ours_argv, env=env, solve_args=["--reorder", p])
                   for p in ("adaptive", "always", "compile")]
     recorded: dict[str, dict] = {}
     if not slugs:

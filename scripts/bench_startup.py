@@ -3,7 +3,7 @@
 Usage::
 
     python scripts/bench_startup.py [--rounds 15] [--spec FILE] [--slugs PATH]
-        [--slugs-compiler PATH] [--workdir DIR]
+        [--slugs-compiler PATH] [--workdir DIR] [--no-install]
 
 In one run, every round times each of these commands once as a separate process, the order
 rotated from round to round:
@@ -14,6 +14,11 @@ rotated from round to round:
   written by pip's own script maker (``pip._vendor.distlib``, the code that writes the
   ``[project.scripts]`` entry points of pyproject.toml at install time) into the work folder
   and run with this checkout first on PYTHONPATH;
+* ``installed``: the ``gr1-synth`` script of an installed copy of the checkout (a wheel in a
+  venv of its own, made by ``scripts/bench_e2e.py``'s ``installed_copy``), as a user runs it,
+  and ``bare-installed``, that venv's ``python -c pass``: a development venv's editable
+  install adds a start-up hook to every process of that venv, which a user's install has not
+  (``--no-install`` skips these two);
 * ``slugs``: Slugs on the same spec (``--slugs PATH``, default ``slugs`` on PATH; skipped with a
   note when absent). Slugs reads ``.slugsin``: the spec is translated once, before any timing,
   with Slugs' own compiler, by ``scripts/bench_e2e.py``'s code (imported, not copied).
@@ -102,7 +107,7 @@ def cpu_of(cmd: Sequence[str], env: dict[str, str]) -> tuple[float, int, str, st
 
 def check(name: str, code: int, out: str, err: str) -> None:
     """Stops the benchmark when a command fails or gives another verdict than realizable."""
-    if name == "bare":
+    if name in ("bare", "bare-installed"):
         ok = code == 0
     elif name == "slugs":
         ok = bench_e2e.slugs_verdict(code, out, err) == "realizable"
@@ -119,6 +124,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--slugs", help="Slugs binary (default: `slugs` on PATH)")
     ap.add_argument("--slugs-compiler", help="Slugs' StructuredSlugsParser/compiler.py")
     ap.add_argument("--workdir", default="/tmp/bench_startup")
+    ap.add_argument("--no-install", action="store_true",
+                    help="skip the installed copy (its venv takes a few seconds to make)")
     args = ap.parse_args(argv)
     if args.rounds < 10:
         ap.error("--rounds must be at least 10")
@@ -137,6 +144,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "module": [python, "-m", "synthesis", "solve", str(spec)],
     }
     notes: list[str] = []
+    envs: dict[str, dict[str, str]] = {}
     script = write_console_script(workdir)
     if script is None:
         notes.append("pip's script maker not importable: console-script path skipped")
@@ -144,6 +152,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         commands["script"] = [python, str(script), "solve", str(spec)]
         head = [line for line in script.read_text().splitlines() if "import" in line]
         notes.append(f"console script {script} (pip's wrapper; imports: {'; '.join(head)})")
+    if not args.no_install:
+        print("installing the checkout into a venv of its own ...", file=sys.stderr, flush=True)
+        installed = bench_e2e.installed_copy(workdir)
+        commands["bare-installed"] = [str(installed.parent / "python"), "-c", "pass"]
+        commands["installed"] = [str(installed), "solve", str(spec)]
+        envs["bare-installed"] = envs["installed"] = bench_e2e.installed_env()
+        notes.append(f"installed: {installed} (a wheel of the checkout in a venv of its own, "
+                     "no editable-install hook; see bench_e2e.installed_copy)")
     slugs = args.slugs or shutil.which("slugs")
     if slugs:
         compiler = bench_e2e.find_compiler(slugs, args.slugs_compiler)
@@ -158,13 +174,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     names = list(commands)
     for name in names:  # warm-up: bytecode caches, file cache; also checks every verdict once
-        _, code, out, err = cpu_of(commands[name], env)
+        _, code, out, err = cpu_of(commands[name], envs.get(name, env))
         check(name, code, out, err)
     times: dict[str, list[float]] = {name: [] for name in names}
     for r in range(args.rounds):
         k = r % len(names)
         for name in names[k:] + names[:k]:
-            cpu, code, out, err = cpu_of(commands[name], env)
+            cpu, code, out, err = cpu_of(commands[name], envs.get(name, env))
             check(name, code, out, err)
             times[name].append(cpu)
 
@@ -175,20 +191,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"# {note}")
     best = {n: min(ts) for n, ts in times.items()}
     median = {n: statistics.median(ts) for n, ts in times.items()}
-    print(f"{'command':<8} {'best s':>8} {'median s':>9}  {'/bare':>6}  {'/slugs':>7}  argv")
+    print(f"{'command':<14} {'best s':>8} {'median s':>9}  {'/bare':>6}  {'/slugs':>7}  argv")
     for name in names:
         vs_bare = median[name] / median["bare"] if median["bare"] > 0 else float("nan")
         vs_slugs = (f"{median[name] / median['slugs']:7.2f}"
                     if "slugs" in median and median["slugs"] > 0 else f"{'-':>7}")
-        print(f"{name:<8} {best[name]:8.4f} {median[name]:9.4f}  {vs_bare:6.2f}  {vs_slugs}  "
+        print(f"{name:<14} {best[name]:8.4f} {median[name]:9.4f}  {vs_bare:6.2f}  {vs_slugs}  "
               f"{' '.join(commands[name])}")
     print()
-    for ours in ("module", "script"):
+    for ours in ("module", "script", "installed"):
         if ours not in median:
             continue
+        bare = "bare-installed" if ours == "installed" else "bare"
         parts = [f"{ours}: median {median[ours]:.4f} s, "
-                 f"{median[ours] - median['bare']:.4f} s over bare python "
-                 f"(x{median[ours] / median['bare']:.2f})"]
+                 f"{median[ours] - median[bare]:.4f} s over bare python "
+                 f"(x{median[ours] / median[bare]:.2f})"]
         if "slugs" in median:
             parts.append(f"x{median[ours] / median['slugs']:.2f} Slugs' median "
                          f"(best/best x{best[ours] / best['slugs']:.2f})")

@@ -19,6 +19,10 @@ from typing import Any
 
 from synthesis.record import Record, as_dict
 
+TYPE_CHECKING = False  # not typing.TYPE_CHECKING (see synthesis/__init__.py)
+if TYPE_CHECKING:
+    from synthesis.game import Game
+
 __all__ = ["SolveReport", "add_arguments", "run", "solve_file"]
 
 EXIT_OK = 0
@@ -79,6 +83,11 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True)
     Raises:
         synthesis.parser.SpecSyntaxError, synthesis.spec.SpecError, OSError: Bad input.
     """
+    return _solve_file(path, robotics=robotics, reorder=reorder)[0]
+
+
+def _solve_file(path: str, *, robotics: bool, reorder: bool | str) -> tuple[SolveReport, Game]:
+    """:func:`solve_file`, also returning the compiled game (the vacuity check reuses it)."""
     from synthesis.fixpoint import realizable, solve
     from synthesis.game import compile_spec
     from synthesis.parser import parse_file
@@ -90,7 +99,7 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True)
     verdict = realizable(solution, robotics=robotics)
     seconds = time.perf_counter() - start
     stats = game.stats()
-    return SolveReport(
+    report = SolveReport(
         file=path,
         realizable=verdict,
         semantics="robotics" if robotics else "default",
@@ -107,6 +116,7 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True)
         y_iterations=solution.y_iterations,
         backend=stats.backend,
     )
+    return report, game
 
 
 def format_error(path: str, error: BaseException) -> str:
@@ -160,11 +170,12 @@ def _emit(obj: dict[str, Any]) -> None:
     print(json.dumps(obj), flush=True)
 
 
-def _warn_vacuous(path: str) -> None:
-    """One line on stderr when no play satisfies the assumptions (``gr1-synth check``)."""
+def _warn_vacuous(path: str, game: Game) -> None:
+    """One line on stderr when no play satisfies the assumptions (``gr1-synth check``), decided
+    on the game just solved: its environment part is what the check needs."""
     from synthesis.vacuity import vacuity_warning  # not wellformed: its other checks are heavier
 
-    warning = vacuity_warning(path)
+    warning = vacuity_warning(path, game)
     if warning is not None:
         print(warning, file=sys.stderr, flush=True)
 
@@ -177,7 +188,7 @@ def run(args: argparse.Namespace) -> int:
     any_unrealizable = False
     for path in args.specs:
         try:
-            report = solve_file(path, robotics=args.robotics, reorder=args.reorder)
+            report, game = _solve_file(path, robotics=args.robotics, reorder=args.reorder)
         except errors as e:
             any_error = True
             message = format_error(path, e)
@@ -190,7 +201,7 @@ def run(args: argparse.Namespace) -> int:
             _emit(as_dict(report))
         else:
             print(_describe(report), flush=True)
-        _warn_vacuous(path)
+        _warn_vacuous(path, game)
     if any_error:
         return EXIT_INPUT_ERROR
     return EXIT_UNREALIZABLE if any_unrealizable else EXIT_OK

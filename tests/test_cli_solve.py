@@ -186,3 +186,69 @@ def test_format_error_keeps_locations() -> None:
     assert format_error("f.txt", SpecError("g.txt:7: bad")) == "g.txt:7: bad"
     assert format_error("f.txt", FileNotFoundError(2, "No such file")) == \
         "f.txt:0: cannot read file: No such file"
+
+
+VACUOUS_LIVENESS = """[INPUT]
+x
+[OUTPUT]
+y
+[ENV_TRANS]
+x -> x'
+x' -> x
+[ENV_INIT]
+x
+[ENV_LIVENESS]
+!x
+[SYS_LIVENESS]
+y
+"""
+
+
+@pytest.mark.parametrize("text, vacuous", [(REALIZABLE, False), (UNREALIZABLE, False),
+                                           (VACUOUS_LIVENESS, True),
+                                           (REALIZABLE + "[ENV_INIT]\na & !a\n", True)])
+def test_vacuity_on_the_solved_game_matches_the_env_only_check(
+        tmp_path: Path, text: str, vacuous: bool) -> None:
+    """``solve`` decides vacuity on the game it just solved; the answer is the one a separate
+    compilation of the environment's lines gives."""
+    from synthesis.game import compile_spec
+    from synthesis.parser import parse_file
+    from synthesis.vacuity import vacuity_warning
+
+    spec = tmp_path / "s.structuredslugs"
+    spec.write_text(text)
+    game = compile_spec(parse_file(str(spec)))
+    on_game, separate = vacuity_warning(str(spec), game), vacuity_warning(str(spec))
+    assert on_game == separate
+    assert (on_game is not None) == vacuous
+
+
+def test_solve_parses_and_compiles_each_spec_once(tmp_path: Path, capsys, monkeypatch) -> None:
+    """The vacuity warning reuses the solved game: one parse and one BDD manager per spec."""
+    import synthesis.bdd as bdd_module
+    import synthesis.parser as parser_module
+
+    counts = {"parse": 0, "manager": 0}
+    parse, make = parser_module.parse_file, bdd_module.make_manager
+
+    def counted_parse(*a, **k):
+        counts["parse"] += 1
+        return parse(*a, **k)
+
+    def counted_make(*a, **k):
+        counts["manager"] += 1
+        return make(*a, **k)
+
+    monkeypatch.setattr(parser_module, "parse_file", counted_parse)
+    monkeypatch.setattr(bdd_module, "make_manager", counted_make)
+    import synthesis.encoding as encoding_module
+
+    monkeypatch.setattr(encoding_module, "make_manager", counted_make, raising=False)
+    paths = []
+    for k, text in enumerate((REALIZABLE, VACUOUS_LIVENESS)):
+        paths.append(tmp_path / f"s{k}.structuredslugs")
+        paths[-1].write_text(text)
+    assert main(["solve", *map(str, paths)]) == 0
+    err = capsys.readouterr().err
+    assert f"{paths[1]}: warning: vacuous" in err and f"{paths[0]}: warning" not in err
+    assert counts == {"parse": 2, "manager": 2}

@@ -215,7 +215,36 @@ def import_backend(name: str) -> types.ModuleType:
             sys.meta_path.remove(finder)
 
 
-def make_manager(backend: str | None = None, *, reorder: bool | str = True) -> BDDManager:
+SMALL_GAME_VARIABLES = 48
+"""BDD variables (unprimed and primed bits) up to which a game counts as small for
+:func:`memory_estimate` (24 state bits: every small Slugs example, the smaller work games)."""
+
+SMALL_GAME_MEMORY = 2**26
+"""CUDD's memory target (bytes) for a small game, instead of dd's default 1 GiB."""
+
+
+def memory_estimate(variables: int | None) -> int | None:
+    """The ``memory_estimate`` for CUDD's ``Cudd_Init`` given the BDD variables to declare.
+
+    ``Cudd_Init`` allocates and clears a "death row" (a buffer of delayed dereferences) of
+    2**floor(log2(maxMemory / 32 / 5 / 4)) pointers: 8 MB for dd's default 1 GiB, about 8 ms of
+    page faults here, more than a small game's whole solve. dd's ``BDD.__init__`` then enables
+    dynamic reordering, and ``Cudd_AutodynEnable`` shrinks that buffer to one entry for good
+    (CUDD 3.0 never grows it again), so the buffer is never used. The other things the target
+    sets are limits a small game does not come near: table growth without collection up to
+    maxMemory / 160 slots (419 k at 64 MiB), aggressive collection once CUDD holds over 0.9 x
+    maxMemory (58 MB), and a reserve of maxMemory / 64 bytes kept for out-of-memory handling.
+    So a game of at most :data:`SMALL_GAME_VARIABLES` variables gets :data:`SMALL_GAME_MEMORY`
+    (about 0.9 ms for ``Cudd_Init``); larger games, or an unknown size, dd's default (None).
+    The estimate changes only speed and memory, never a result.
+    """
+    if variables is not None and variables <= SMALL_GAME_VARIABLES:
+        return SMALL_GAME_MEMORY
+    return None
+
+
+def make_manager(backend: str | None = None, *, reorder: bool | str = True,
+                 variables: int | None = None) -> BDDManager:
     """Creates a BDD manager.
 
     Args:
@@ -223,6 +252,8 @@ def make_manager(backend: str | None = None, *, reorder: bool | str = True) -> B
         reorder: Enable dynamic variable reordering (sifting) where supported: a bool or a
             policy name (:data:`REORDER_POLICIES`; every policy but ``never`` starts enabled,
             :class:`Reordering` then applies it).
+        variables: How many BDD variables the caller will declare, when known: sizes CUDD's
+            memory target (:func:`memory_estimate`).
 
     Returns:
         A fresh manager with no variables.
@@ -242,9 +273,11 @@ def make_manager(backend: str | None = None, *, reorder: bool | str = True) -> B
                 raise
             continue
         # CUDD's computed table starts at 2**14 slots instead of dd's 2**18 and grows by
-        # itself (Cudd's cache resizing on a high hit rate): a fresh manager then costs about
-        # 1 ms instead of 7 ms, which small specs notice; large games reach the same cache.
-        manager = module.BDD(initial_cache_size=_INITIAL_CACHE) if name == "cudd" else module.BDD()
+        # itself (Cudd's cache resizing on a high hit rate), which small specs notice; large
+        # games reach the same cache. The memory target: see memory_estimate.
+        manager = (module.BDD(memory_estimate=memory_estimate(variables),
+                              initial_cache_size=_INITIAL_CACHE)
+                   if name == "cudd" else module.BDD())
         manager.configure(reordering=reorder_policy(reorder) != "never")
         return manager
     raise ImportError("no BDD backend: install dd (with dd.cudd) or make dd.autoref importable")

@@ -81,9 +81,10 @@ class Encoding:
                  bdd: BDDManager | None = None):
         """Declares the bits of `spec` in `bdd` (a new manager when None)."""
         self.spec = spec
-        self.bdd = make_manager(reorder=reorder) if bdd is None else bdd
-        self.kit: Kit = kit_for(self.bdd)
         self.coder = Coder(spec.variables)
+        self.bdd = (make_manager(reorder=reorder, variables=2 * len(self.coder.names))
+                    if bdd is None else bdd)
+        self.kit: Kit = kit_for(self.bdd)
         self.bits: dict[str, tuple[str, ...]] = dict(
             zip((v.name for v in spec.variables), self.coder.bits, strict=True))
         self.input_bits = tuple(b for v in spec.env_vars for b in self.bits[v.name])

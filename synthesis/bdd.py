@@ -215,9 +215,13 @@ def import_backend(name: str) -> types.ModuleType:
             sys.meta_path.remove(finder)
 
 
-SMALL_GAME_VARIABLES = 48
+SMALL_GAME_VARIABLES = 64
 """BDD variables (unprimed and primed bits) up to which a game counts as small for
-:func:`memory_estimate` (24 state bits: every small Slugs example, the smaller work games)."""
+:func:`memory_estimate`: 32 state bits, every Slugs example but basicEvasion and the whole
+work-delivery family of ``scripts/bench_e2e.py`` (22-27 bits), whose CUDD memory stays under
+13 MB; measured there, the 64 MiB target changes no solve time beyond noise (work_n5_l240_slow,
+work_n4_l240_slow, work_n5_l120_slow: 0.60-0.64, 0.50-0.52, 0.34-0.39 s either way) and saves
+the 8 ms of the default's initialisation (work_n8_l30_free: 0.090 -> 0.082 s)."""
 
 SMALL_GAME_MEMORY = 2**26
 """CUDD's memory target (bytes) for a small game, instead of dd's default 1 GiB."""
@@ -235,7 +239,8 @@ def memory_estimate(variables: int | None) -> int | None:
     maxMemory / 160 slots (419 k at 64 MiB), aggressive collection once CUDD holds over 0.9 x
     maxMemory (58 MB), and a reserve of maxMemory / 64 bytes kept for out-of-memory handling.
     So a game of at most :data:`SMALL_GAME_VARIABLES` variables gets :data:`SMALL_GAME_MEMORY`
-    (about 0.9 ms for ``Cudd_Init``); larger games, or an unknown size, dd's default (None).
+    (about 0.9 ms for ``Cudd_Init``); larger games (where 8 ms is noise and memory may grow
+    past 58 MB), or an unknown size, dd's default (None).
     The estimate changes only speed and memory, never a result.
     """
     if variables is not None and variables <= SMALL_GAME_VARIABLES:

@@ -308,6 +308,18 @@ def reorder_policy(reorder: bool | str) -> str:
     return str(reorder)
 
 
+COMPILE_MAX_GROWTH = 1.1
+"""CUDD's ``max_growth`` while a game is compiled (and for its one sift after): sifting stops
+moving a variable once the BDDs grow past this factor of the best size seen (CUDD's default,
+1.2, applies again for the fixpoint). Compiling sifts small, fast-changing BDDs many times, and
+a tighter bound makes each sift cheaper: over the 65 games of ``scripts/bench_e2e.py`` plus the
+six cinderella n6 games, compile + solve took 0.88 x as long (geometric mean, in process, 5
+rotated rounds; work_n8_l120_free 115 -> 82 ms, cinderella_n5c2_6 141 -> 80 ms), the worst case
+cinderella_n6c1_14 1.15 x (1.92 -> 2.19 s, within this machine's noise there); 1.05 was
+cheaper still on the small games but 10 x slower on cinderella_n6c2_13 (orders that are too
+poor for the fixpoint), and 1.1 for the fixpoint too lost on the cinderella n6 games."""
+
+
 class Reordering:
     """When a manager reorders its variables (CUDD's group sifting).
 
@@ -315,7 +327,8 @@ class Reordering:
 
     * ``always``: dynamic reordering during compilation and all fixpoint work, plus one sift
       of the compiled game (CUDD's trigger: whenever the live nodes double since the last
-      reordering).
+      reordering). Every policy but ``never`` sifts with :data:`COMPILE_MAX_GROWTH` until
+      that sift is done, with CUDD's own ``max_growth`` after.
     * ``compile``: as ``always`` while compiling and the one sift, then off.
     * ``never``: no reordering at all (the declaration order: inputs, then outputs).
     * ``adaptive`` (default): as ``compile``, then CUDD's dynamic reordering is switched back
@@ -376,7 +389,11 @@ class Reordering:
         self._peak = 0
         self._large = False
         self._above = False
+        self._growth: float | None = None  # CUDD's own max_growth, restored after compiling
         manager.configure(reordering=self.policy != "never")
+        if self.policy != "never" and backend_of(manager) == "cudd":
+            self._growth = float(manager.configure()["max_growth"])
+            manager.configure(max_growth=COMPILE_MAX_GROWTH)
 
     def _read(self) -> tuple[int, float, int]:
         """(live nodes, computed-table look-ups so far, reorderings so far)."""
@@ -396,6 +413,8 @@ class Reordering:
         if self.policy == "never":
             return
         self.manager.reorder()  # type: ignore[attr-defined]
+        if self._growth is not None:
+            self.manager.configure(max_growth=self._growth)
         if self.policy == "always":
             return
         self.manager.configure(reordering=False)

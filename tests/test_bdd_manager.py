@@ -49,3 +49,28 @@ def test_memory_target_changes_no_answer(monkeypatch) -> None:
                         solution.winning.dag_size))
     assert results[0] == results[1]
     assert results[0][0] is True
+
+
+@pytest.mark.parametrize("policy", ["adaptive", "always", "compile"])
+def test_compile_sifts_with_the_tighter_growth_bound(policy: str) -> None:
+    """Sifting while compiling (and the one sift after) uses COMPILE_MAX_GROWTH; the fixpoint
+    gets CUDD's own bound back."""
+    manager = bdd_module.make_manager(backend="cudd", reorder=policy)
+    default = manager.configure()["max_growth"]
+    assert default != pytest.approx(bdd_module.COMPILE_MAX_GROWTH)
+    policy_obj = bdd_module.Reordering(manager, policy)
+    assert manager.configure()["max_growth"] == pytest.approx(bdd_module.COMPILE_MAX_GROWTH)
+    manager.declare("a", "b")
+    policy_obj.after_compile()
+    assert manager.configure()["max_growth"] == pytest.approx(default)
+    spec = parse_structured("[INPUT]\nx:0...30\n\n[OUTPUT]\ny:0...30\n\n[SYS_TRANS]\ny' = x'\n",
+                            "t.structuredslugs")
+    game = compile_spec(spec, reorder=policy)
+    assert game.bdd.configure()["max_growth"] == pytest.approx(default)
+
+
+def test_never_leaves_the_growth_bound_alone() -> None:
+    manager = bdd_module.make_manager(backend="cudd", reorder="never")
+    default = manager.configure()["max_growth"]
+    bdd_module.Reordering(manager, "never")
+    assert manager.configure()["max_growth"] == default

@@ -3,7 +3,10 @@
 Each subcommand lives in its own module ``<package>.cmd_<name>`` exposing
 ``add_arguments(parser)`` and ``run(args) -> int`` (the exit code); this module only
 dispatches, importing only the selected subcommand so that start-up stays fast.
-:func:`dispatch` is generic and also serves ``hri-sim``.
+:func:`dispatch` is generic and also serves ``hri-sim``. The common ``gr1-synth solve`` command
+lines (specs and the three options, spelled out) skip argparse altogether
+(:func:`synthesis.cmd_solve.simple_args` gives the very namespace argparse would); any other
+command line, help and every error go through argparse as before.
 
 Exit codes shared by all subcommands: 0 success / realizable, 2 input error,
 3 unrealizable (or, for ``counter``, realizable), 4 strategy refuted by ``verify``. Memory or
@@ -13,11 +16,15 @@ running `gr1-synth solve``` on stderr, exit 2, never a traceback.
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import os
 import sys
-from collections.abc import Mapping, Sequence
+
+TYPE_CHECKING = False  # not typing.TYPE_CHECKING: argparse and typing serve annotations only
+if TYPE_CHECKING:
+    import argparse
+    from collections.abc import Mapping, Sequence
+    from typing import Any
 
 _COMMANDS: dict[str, str] = {
     "solve": "Decide realizability of one or more specs (structured Slugs or .slugsin).",
@@ -71,28 +78,40 @@ def _terminal_columns() -> int:
     return size.columns or 80
 
 
-class _HelpFormatter(argparse.HelpFormatter):
-    """argparse's formatter, told the width: its own look-up imports shutil, and argparse makes
-    a formatter for every ``add_argument`` (to check metavars), help or not."""
-
-    def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24,
-                 width: int | None = None) -> None:
-        if width is None:
-            width = _terminal_columns() - 2  # as HelpFormatter computes it
-        super().__init__(prog, indent_increment, max_help_position, width)
+_ARGPARSE_TYPES: dict[str, Any] = {}
+"""``HelpFormatter`` and ``VersionAction`` below, made (with argparse imported) on first use."""
 
 
-class _VersionAction(argparse.Action):
-    """``--version``: prints ``PROG VERSION`` and exits 0 (looks the version up only then)."""
+def _argparse_types() -> dict[str, Any]:
+    """The formatter and ``--version`` action classes; imports argparse (only then)."""
+    if _ARGPARSE_TYPES:
+        return _ARGPARSE_TYPES
+    import argparse
 
-    def __init__(self, option_strings: Sequence[str], dest: str = argparse.SUPPRESS,
-                 default: str = argparse.SUPPRESS, help: str | None = None) -> None:
-        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+    class _HelpFormatter(argparse.HelpFormatter):
+        """argparse's formatter, told the width: its own look-up imports shutil, and argparse
+        makes a formatter for every ``add_argument`` (to check metavars), help or not."""
 
-    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
-                 values: object, option_string: str | None = None) -> None:
-        print(f"{parser.prog} {version()}")
-        parser.exit()
+        def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24,
+                     width: int | None = None) -> None:
+            if width is None:
+                width = _terminal_columns() - 2  # as HelpFormatter computes it
+            super().__init__(prog, indent_increment, max_help_position, width)
+
+    class _VersionAction(argparse.Action):
+        """``--version``: prints ``PROG VERSION`` and exits 0 (looks the version up only then)."""
+
+        def __init__(self, option_strings: Sequence[str], dest: str = argparse.SUPPRESS,
+                     default: str = argparse.SUPPRESS, help: str | None = None) -> None:
+            super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+        def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                     values: object, option_string: str | None = None) -> None:
+            print(f"{parser.prog} {version()}")
+            parser.exit()
+
+    _ARGPARSE_TYPES.update(HelpFormatter=_HelpFormatter, VersionAction=_VersionAction)
+    return _ARGPARSE_TYPES
 
 
 def build_parser(prog: str, description: str, package: str, commands: Mapping[str, str],
@@ -107,14 +126,19 @@ def build_parser(prog: str, description: str, package: str, commands: Mapping[st
         argv: The command line (without the program name), used to pick which subcommand's
             options to load. With no subcommand only the overview is built.
     """
+    import argparse
+
+    types = _argparse_types()
+    formatter = types["HelpFormatter"]
     parser = argparse.ArgumentParser(prog=prog, description=description,
-                                     formatter_class=_HelpFormatter)
-    parser.add_argument("--version", action=_VersionAction, help="print the version and exit")
+                                     formatter_class=formatter)
+    parser.add_argument("--version", action=types["VersionAction"],
+                        help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     chosen = _selected(argv, commands)
     for name, help_text in commands.items():
         p = sub.add_parser(name, help=help_text, description=help_text,
-                           formatter_class=_HelpFormatter)
+                           formatter_class=formatter)
         p.set_defaults(_module_name=f"{package}.cmd_{name}")
         if name == chosen:
             importlib.import_module(f"{package}.cmd_{name}").add_arguments(p)
@@ -127,6 +151,11 @@ def dispatch(prog: str, description: str, package: str, commands: Mapping[str, s
     args_list = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(prog, description, package, commands, args_list)
     args = parser.parse_args(args_list)
+    return _run(prog, args)
+
+
+def _run(prog: str, args: argparse.Namespace) -> int:
+    """Runs the parsed command line's subcommand; returns its exit code (see the module doc)."""
     try:
         module = importlib.import_module(args._module_name)
         return int(module.run(args))
@@ -156,10 +185,20 @@ def _inputs_of(args: argparse.Namespace) -> str:
     return ", ".join(str(n) for n in names) or "input"
 
 
+PROG = "gr1-synth"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs ``gr1-synth`` and returns the process exit code."""
-    return dispatch("gr1-synth", "GR(1) reactive synthesis over BDDs (Slugs-compatible).",
-                    "synthesis", _COMMANDS, argv)
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list[:1] == ["solve"]:  # the common case, parsed without argparse when plain
+        from synthesis.cmd_solve import simple_args
+
+        args = simple_args(args_list[1:])
+        if args is not None:
+            return _run(PROG, args)  # type: ignore[arg-type]
+    return dispatch(PROG, "GR(1) reactive synthesis over BDDs (Slugs-compatible).",
+                    "synthesis", _COMMANDS, args_list)
 
 
 if __name__ == "__main__":

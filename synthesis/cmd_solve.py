@@ -12,14 +12,20 @@ code: 0 all realizable, 3 some unrealizable, 2 any input error.
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
-from typing import Any
 
 from synthesis.record import Record, as_dict
 
-__all__ = ["SolveReport", "add_arguments", "run", "solve_file"]
+TYPE_CHECKING = False  # not typing.TYPE_CHECKING: argparse and typing serve annotations only
+if TYPE_CHECKING:
+    import argparse
+    from collections.abc import Sequence
+    from typing import Any
+
+    from synthesis.game import Game
+
+__all__ = ["SolveReport", "add_arguments", "run", "simple_args", "solve_file"]
 
 EXIT_OK = 0
 EXIT_INPUT_ERROR = 2
@@ -58,6 +64,10 @@ class SolveReport(Record, frozen=True):
     backend: str
 
 
+_REORDER_CHOICES = ("adaptive", "always", "compile", "never")
+"""``--reorder``'s choices, the default first."""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Registers the options of ``solve``."""
     parser.add_argument("specs", nargs="+", metavar="SPEC",
@@ -66,15 +76,81 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="Slugs' --sysInitRoboticsSemantics: every initial state must win")
     parser.add_argument("--json", action="store_true",
                         help="print one JSON object per spec and line")
-    parser.add_argument("--reorder", choices=("adaptive", "always", "compile", "never"),
-                        default="adaptive",
+    parser.add_argument("--reorder", choices=_REORDER_CHOICES, default=_REORDER_CHOICES[0],
                         help="BDD variable reordering: adaptive (default: sift the compiled "
                              "game, re-enable dynamic sifting only when the fixpoint outgrows "
                              "it), always, compile (sift while compiling only) or never")
 
 
-def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True) -> SolveReport:
+class _Args:
+    """The parsed command line of :func:`simple_args` (attributes as on argparse's namespace)."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        self.__dict__.update(kwargs)
+
+    def __eq__(self, other: object) -> bool:
+        return vars(self) == vars(other) if hasattr(other, "__dict__") else NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]  # as argparse.Namespace
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.__dict__
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{k}={v!r}" for k, v in self.__dict__.items())
+        return f"Namespace({inner})"
+
+
+def simple_args(argv: Sequence[str]) -> Any:
+    """``gr1-synth solve ARGV`` parsed without argparse, when the command line is a plain one.
+
+    Plain: every word is a spec (not starting with ``-``; the specs one run of words, as
+    argparse reads ``nargs="+"``), ``--robotics``, ``--json``, ``--reorder POLICY`` or
+    ``--reorder=POLICY`` with a valid POLICY, and there is at least one spec. Then the result
+    has the attributes (and values) of the namespace argparse would make: ``command``,
+    ``_module_name``, ``specs``, ``robotics``, ``json``, ``reorder``. Anything else (help,
+    abbreviated or unknown options, ``--``, an invalid policy, no spec, specs split by an
+    option, which argparse rejects) gives None: the caller leaves it to argparse, its
+    messages and exit codes. This saves importing and building argparse's parsers (about a
+    fifth of a small spec's whole-process time).
+    """
+    specs: list[str] = []
+    robotics = json = False
+    reorder = _REORDER_CHOICES[0]
+    specs_done = False
+    i = 0
+    while i < len(argv):
+        word = argv[i]
+        if not word.startswith("-"):
+            if specs_done:
+                return None  # argparse: "unrecognized arguments"
+            specs.append(word)
+        else:
+            specs_done = bool(specs)
+            if word == "--robotics":
+                robotics = True
+            elif word == "--json":
+                json = True
+            elif word == "--reorder" and i + 1 < len(argv) and argv[i + 1] in _REORDER_CHOICES:
+                i += 1
+                reorder = argv[i]
+            elif word.startswith("--reorder=") and word[len("--reorder="):] in _REORDER_CHOICES:
+                reorder = word[len("--reorder="):]
+            else:
+                return None
+        i += 1
+    if not specs:
+        return None
+    return _Args(command="solve", _module_name="synthesis.cmd_solve", specs=specs,
+                 robotics=robotics, json=json, reorder=reorder)
+
+
+def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True,
+               games: list[Game] | None = None) -> SolveReport:
     """Parses, encodes and solves one spec file (`reorder`: see :func:`game.compile_spec`).
+
+    `games`, when given, gets the compiled game appended (``solve``'s vacuity check reads it
+    instead of compiling the file a second time).
 
     Raises:
         synthesis.parser.SpecSyntaxError, synthesis.spec.SpecError, OSError: Bad input.
@@ -90,6 +166,8 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True)
     verdict = realizable(solution, robotics=robotics)
     seconds = time.perf_counter() - start
     stats = game.stats()
+    if games is not None:
+        games.append(game)
     return SolveReport(
         file=path,
         realizable=verdict,
@@ -160,11 +238,11 @@ def _emit(obj: dict[str, Any]) -> None:
     print(json.dumps(obj), flush=True)
 
 
-def _warn_vacuous(path: str) -> None:
+def _warn_vacuous(path: str, game: Game | None = None) -> None:
     """One line on stderr when no play satisfies the assumptions (``gr1-synth check``)."""
     from synthesis.vacuity import vacuity_warning  # not wellformed: its other checks are heavier
 
-    warning = vacuity_warning(path)
+    warning = vacuity_warning(path, game)
     if warning is not None:
         print(warning, file=sys.stderr, flush=True)
 
@@ -176,8 +254,9 @@ def run(args: argparse.Namespace) -> int:
     any_error = False
     any_unrealizable = False
     for path in args.specs:
+        games: list[Game] = []  # the spec's compiled game, for the vacuity check
         try:
-            report = solve_file(path, robotics=args.robotics, reorder=args.reorder)
+            report = solve_file(path, robotics=args.robotics, reorder=args.reorder, games=games)
         except errors as e:
             any_error = True
             message = format_error(path, e)
@@ -190,7 +269,8 @@ def run(args: argparse.Namespace) -> int:
             _emit(as_dict(report))
         else:
             print(_describe(report), flush=True)
-        _warn_vacuous(path)
+        _warn_vacuous(path, games[0] if games else None)
+        games.clear()  # this spec's BDD manager goes before the next one is made
     if any_error:
         return EXIT_INPUT_ERROR
     return EXIT_UNREALIZABLE if any_unrealizable else EXIT_OK

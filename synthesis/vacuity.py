@@ -71,20 +71,34 @@ def env_satisfiable(game: Game) -> bool:
     return (init & fair) != game.bdd.false
 
 
-def vacuity_warning(path: str) -> str | None:
+def vacuity_warning(path: str, game: Game | None = None) -> str | None:
     """The one-line warning ``gr1-synth solve`` prints when the spec's assumptions are vacuous.
 
     Only the environment's lines are compiled (the check does not depend on the system's).
     Input errors return None: ``solve`` has reported them already.
+
+    Args:
+        path: The spec file.
+        game: The file's compiled game, when the caller has it (``solve`` does): the check then
+            reads its ENV_INIT, ENV_TRANS and ENV_LIVENESS BDDs (the very functions an
+            environment-only compilation gives) instead of parsing and compiling the file
+            again in a second BDD manager. Dynamic reordering is switched off in its manager
+            first (the environment-only compilation has none either).
     """
-    from synthesis.game import compile_spec
-    from synthesis.parser import SpecSyntaxError, parse_file
+    from synthesis.parser import SpecSyntaxError
     from synthesis.spec import SpecError
 
     try:
-        spec = parse_file(path)
-        env_only = spec.replace(sys_init=(), sys_safety=(), sys_prog=())
-        if env_satisfiable(compile_spec(env_only, reorder=False)):
+        if game is None:
+            from synthesis.game import compile_spec
+            from synthesis.parser import parse_file
+
+            spec = parse_file(path)
+            env_only = spec.replace(sys_init=(), sys_safety=(), sys_prog=())
+            game = compile_spec(env_only, reorder=False)
+        else:
+            game.bdd.configure(reordering=False)
+        if env_satisfiable(game):
             return None
     except (SpecSyntaxError, SpecError, OSError, UnicodeDecodeError, RecursionError):
         return None

@@ -81,6 +81,7 @@ NOT_ON_SOLVE_PATH = (
     "dataclasses", "inspect",  # the solve path's value classes are synthesis.record.Record
     "pathlib", "shutil",  # os.path in the parser; argparse told the terminal width (cli.py)
     "linecache", "tokenize",  # traceback (deferred): logging needs it only to format exceptions
+    "argparse", "gettext", "locale",  # plain `solve` command lines: cmd_solve.simple_args
 )
 
 
@@ -200,3 +201,91 @@ def test_modules_imported_before_dd_are_not_deferred() -> None:
     )
     done = _python(code)
     assert done.returncode == 0, done.stderr
+
+
+_WORDS = ("a.structuredslugs", "b", "--robotics", "--json", "--reorder", "never", "always",
+          "--reorder=compile", "--reorder=bad", "bad", "-h", "--help", "--", "-", "--js", "",
+          "--version", "solve", "--reorder=", "-1", "--robotics=1")
+
+
+def test_simple_args_is_what_argparse_makes_or_none() -> None:
+    """Every `solve` command line of up to four words from _WORDS: the light parser gives
+    argparse's namespace, or None (argparse then parses it: help, errors, exit codes)."""
+    import contextlib
+    import io
+    import itertools
+
+    from synthesis.cli import _COMMANDS, build_parser
+    from synthesis.cmd_solve import simple_args
+
+    fast = 0
+    for k in range(5):
+        for words in itertools.product(_WORDS, repeat=k):
+            argv = ["solve", *words]
+            light = simple_args(argv[1:])
+            if light is None:
+                continue
+            fast += 1
+            parser = build_parser("gr1-synth", "d", "synthesis", _COMMANDS, argv)
+            with contextlib.redirect_stderr(io.StringIO()), \
+                    contextlib.redirect_stdout(io.StringIO()):
+                full = parser.parse_args(argv)  # a SystemExit here fails the test
+            assert vars(light) == vars(full), argv
+            assert light == full and "specs" in light
+    assert fast > 1000  # the common forms do take the light path
+    assert simple_args(["a", "--json", "b"]) is None  # argparse: unrecognized arguments: b
+    assert simple_args(["--reorder", "a"]) is None  # invalid choice
+    assert simple_args([]) is None and simple_args(["--json"]) is None  # SPEC required
+
+
+def test_solve_fallback_to_argparse_keeps_its_messages(tmp_path: Path) -> None:
+    """Command lines the light parser leaves alone still get argparse's output and exit 2."""
+    spec = tmp_path / "tiny.structuredslugs"
+    spec.write_text(TINY)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for argv, words in ((["solve", str(spec), "--json", str(spec)], "unrecognized arguments"),
+                        (["solve"], "the following arguments are required: SPEC"),
+                        (["solve", "--reorder", "bad", str(spec)], "invalid choice: 'bad'")):
+        done = subprocess.run([sys.executable, "-m", "synthesis", *argv], capture_output=True,
+                              text=True, env=env, timeout=120, check=False)
+        assert done.returncode == 2 and words in done.stderr, (argv, done.stderr)
+        assert done.stderr.startswith("usage: gr1-synth "), done.stderr
+    done = subprocess.run([sys.executable, "-m", "synthesis", "solve", "--rob", str(spec)],
+                          capture_output=True, text=True, env=env, timeout=120, check=False)
+    assert done.returncode == 0 and ": realizable (robotics semantics)" in done.stdout
+
+
+def test_vacuity_check_reads_the_solved_game(tmp_path: Path) -> None:
+    """`solve` checks vacuity on its own compiled game (one BDD manager per spec), with the
+    verdict of the environment-only compilation the check otherwise makes."""
+    from synthesis.game import compile_spec
+    from synthesis.parser import parse_file
+    from synthesis.vacuity import vacuity_warning
+
+    texts = {"plain": TINY, "vacuous": TINY + "\n[ENV_INIT]\nx & !x\n",
+             "trapped": TINY + "\n[ENV_TRANS]\n!x'\n[ENV_LIVENESS]\nx\n",
+             "fair": TINY + "\n[ENV_TRANS]\nx' <-> !x\n[ENV_LIVENESS]\nx\n"}
+    for name, text in texts.items():
+        path = tmp_path / f"{name}.structuredslugs"
+        path.write_text(text)
+        alone = vacuity_warning(str(path))
+        game = compile_spec(parse_file(str(path)))
+        assert vacuity_warning(str(path), game) == alone, name
+        assert (alone is None) == (name in ("plain", "fair")), name
+    code = (
+        "import sys\n"
+        "import dd.cudd\n"
+        "made = []\n"
+        "class Counting(dd.cudd.BDD):\n"
+        "    def __init__(self, *a, **k):\n"
+        "        made.append(1)\n"
+        "        super().__init__(*a, **k)\n"
+        "dd.cudd.BDD = Counting\n"
+        "from synthesis.cli import main\n"
+        f"rc = main(['solve', {str(tmp_path / 'vacuous.structuredslugs')!r}])\n"
+        "assert rc == 0, rc\n"
+        "assert len(made) == 1, made\n"
+    )
+    done = _python(code)
+    assert done.returncode == 0, done.stderr
+    assert "warning: vacuous" in done.stderr

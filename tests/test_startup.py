@@ -289,3 +289,31 @@ def test_vacuity_check_reads_the_solved_game(tmp_path: Path) -> None:
     done = _python(code)
     assert done.returncode == 0, done.stderr
     assert "warning: vacuous" in done.stderr
+
+
+def test_infix_operators_match_as_their_regular_expressions() -> None:
+    """The tokenizer's operator matcher (no regular expressions compiled at import) finds what
+    matching each spelling as ``c1\\s*c2...`` in order finds, at every position."""
+    import itertools
+    import random
+    import re
+
+    from synthesis.parser.infix import _OPERATORS, _match_operator
+
+    patterns = [(re.compile(r"\s*".join(re.escape(c) for c in spelling)), kind)
+                for spelling, kind in _OPERATORS]
+
+    def by_regex(s: str, i: int) -> tuple[str, int] | None:
+        for pattern, kind in patterns:
+            m = pattern.match(s, i)
+            if m:
+                return kind, m.end()
+        return None
+
+    alphabet = "<->&|/\\!=()[]~^+*a1 \t\u00a0\u2003"
+    words = ["".join(chars) for n in (1, 2, 3) for chars in itertools.product(alphabet, repeat=n)]
+    rng = random.Random(18)
+    words += ["".join(rng.choices(alphabet, k=rng.randint(4, 9))) for _ in range(20_000)]
+    for s in words:
+        for i in range(len(s)):
+            assert _match_operator(s, i) == by_regex(s, i), (s, i)

@@ -6,8 +6,6 @@ all binary connectives group from the left, as in Slugs. See :mod:`synthesis.par
 
 from __future__ import annotations
 
-import re
-
 from synthesis.errors import SpecSyntaxError
 from synthesis.expr import Add, BinOp, BoolConst, Compare, Expr, IntConst, Not, Var
 from synthesis.parser.source import INT_RE, KEYWORDS, MAX_DIGITS, NAME_RE, Line, Ref, slugs_bit
@@ -30,8 +28,34 @@ _OPERATORS = (
 tokens are single characters, a multi-character operator may have spaces inside: ``x < = 3``,
 ``a - > b``, ``a & & b``, ``x ! = 3``. ``( )`` is Slugs' spelling of next; ``[ ]`` (G) and
 ``< >`` (F) are its temporal operators, which GR(1) clauses cannot use."""
-_OPERATOR_RES = tuple((re.compile(r"\s*".join(re.escape(c) for c in spelling)), kind)
-                      for spelling, kind in _OPERATORS)
+_OPERATORS_BY_FIRST: dict[str, tuple[tuple[str, str], ...]] = {}
+"""First character -> the spellings starting with it, in the order of :data:`_OPERATORS`."""
+for _spelling, _kind in _OPERATORS:
+    _OPERATORS_BY_FIRST[_spelling[0]] = (*_OPERATORS_BY_FIRST.get(_spelling[0], ()),
+                                         (_spelling, _kind))
+del _spelling, _kind
+
+
+def _match_operator(s: str, i: int) -> tuple[str, int] | None:
+    """(kind, end) of the first spelling of :data:`_OPERATORS` at ``s[i]``, whitespace
+    (``str.isspace``, what ``\\s`` matches) allowed between its characters; None if none.
+
+    What matching each spelling as the regular expression ``c1\\s*c2\\s*...`` in turn gives
+    (no spelling has a space in it), without compiling 29 expressions at import.
+    """
+    for spelling, kind in _OPERATORS_BY_FIRST.get(s[i], ()):
+        j = i + 1
+        for c in spelling[1:]:
+            while j < len(s) and s[j].isspace():
+                j += 1
+            if j == len(s) or s[j] != c:
+                break
+            j += 1
+        else:
+            return kind, j
+    return None
+
+
 _CMP_OPS = frozenset({"=", "!=", "<", "<=", ">", ">="})
 _BINARY_LEVELS = (("<->",), ("->",), ("^",), ("|",), ("&",))
 
@@ -76,12 +100,11 @@ def tokenize(ln: Line, path: str, stop_at_comment: bool = True) -> list[_Tok]:
             toks.append(_Tok("int", m.group(0), i + 1))
             i = m.end()
             continue
-        for pattern, kind in _OPERATOR_RES:
-            m = pattern.match(s, i)
-            if m:
-                toks.append(_Tok(kind, m.group(0), i + 1))
-                i = m.end()
-                break
+        op = _match_operator(s, i)
+        if op is not None:
+            kind, j = op
+            toks.append(_Tok(kind, s[i:j], i + 1))
+            i = j
         else:
             what = repr(c) if c.isprintable() else f"U+{ord(c):04X}"
             raise SpecSyntaxError(path, ln.number, i + 1, f"unexpected character {what}")

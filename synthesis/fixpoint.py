@@ -12,7 +12,8 @@ layer) and :func:`nu_x` (the states that can stay while assumption ``A_i`` is ne
 Because ``exists y'`` distributes over ``|``, the part of the target that does not depend on X
 is quantified once per Y iterate.
 
-Two exact accelerations (both keep the fixpoint's value and its iterates):
+Exact accelerations (each keeps the fixpoint's value and its iterates;
+``tests/test_fixpoint_plain.py`` compares them with the formula evaluated plainly):
 
 * Z is updated after each goal (``Z := Z & Y_j``, chaotic iteration); it stops when every
   goal's ``mu Y`` last ran with the current Z (a goal whose Z did not change since its last
@@ -21,6 +22,15 @@ Two exact accelerations (both keep the fixpoint's value and its iterates):
 * ``nu X`` for goal j, Y-iterate r and assumption i starts from its value in the previous pass
   instead of TRUE: Z and every Y-iterate only shrink from pass to pass, so that value is a
   pre-fixpoint above the new greatest fixpoint and the descending iteration reaches it.
+* Step r of ``mu Y`` depends on its target ``reach_r = exists y'. rho_s & ((G_j & Z') | Y_r')``
+  alone. When ``reach_r`` equals the previous pass's ``reach_r`` (Z smaller, so ``G_j & Z'``
+  smaller, yet the same target), every later target is equal too, and the previous pass's
+  remaining iterates are taken over instead of recomputed (:func:`_continue_as`). On the
+  work-delivery games the last nu Z pass (the one confirming Z) is taken over from step 0.
+* Without assumptions (no ENV_LIVENESS: ``nu X`` is one ``cox``) the target grows as
+  ``reach_{r+1} = reach_r | exists y'. rho_s & (Y_{r+1} & !Y_r)'``: priming a BDD costs in
+  proportion to its size (CUDD's permutation has no cache across calls) and the new states of
+  a layer are a much smaller BDD than the layer.
 
 The iterates of the last pass are kept in :class:`Solution` for strategy extraction:
 ``y_layers[j][r]`` is the r-th iterate of ``mu Y`` for goal j (strictly increasing; the last one
@@ -71,12 +81,21 @@ class Solution(Record, frozen=True, eq=False):
 
 
 class _Attractor(Record, frozen=True, eq=False):
-    """Result of one mu Y: its value, iterates, and the nu X values at the limit."""
+    """Result of one mu Y: its value, iterates, the nu X values at the limit, and its targets.
+
+    ``reach[r]`` is the target ``exists y'. rho_s & ((G_j & Z') | Y_r')`` of step r (``Y_0`` =
+    FALSE), kept at steps 0, 1, 2, 4, 8, ... only (None elsewhere; :func:`_kept`), one entry
+    per step including the last (``len(reach) == len(y_layers) + 1``). Keeping every target
+    would add thousands of live nodes, which the reordering policy reads as growth; once the
+    targets of two runs agree they agree at every later step, so comparing at these steps
+    finds an agreement at step r by step 2r.
+    """
 
     y: BDD
     y_layers: tuple[BDD, ...]
     x_layers: tuple[tuple[BDD, ...], ...]
     x_limit: tuple[BDD, ...]
+    reach: tuple[BDD | None, ...] = ()
 
 
 def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None,
@@ -93,12 +112,17 @@ def nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None = None,
     Returns:
         The greatest fixpoint X (unprimed bits) and X' (its primed copy).
     """
+    if assumption == game.bdd.true:
+        x = game.env_forall(reach)
+        return x, game.prime(x)
+    return _nu_x(game, reach, assumption, start, stay)
+
+
+def _nu_x(game: Game, reach: BDD, assumption: BDD, start: BDD | None,
+          stay: BDD | None) -> tuple[BDD, BDD]:
     bdd = game.bdd
     env_forall, sys_exists, prime = game.env_forall, game.sys_exists, game.prime
     checkpoint = game.checkpoint
-    if assumption == bdd.true:
-        x = env_forall(reach)
-        return x, prime(x)
     not_a = ~assumption
     if start is None or start == bdd.true:
         # X = TRUE: the target is reach | (rho_s & !A_i), independent of X
@@ -121,32 +145,87 @@ def mu_y(game: Game, goal: BDD, z: BDD, warm: _Attractor | None = None) -> _Attr
         game: The game.
         goal: G_j (a transition predicate).
         z: The current Z (unprimed bits).
-        warm: This goal's result from the previous nu Z pass (for warm-starting nu X).
+        warm: This goal's result for a Z' containing `z` (in :func:`nu_z`: the previous pass),
+            for warm-starting nu X and for reusing its steps once the targets agree.
 
     Returns:
         The least fixpoint with its iterates.
     """
     bdd = game.bdd
-    sys_exists, prime = game.sys_exists, game.prime
-    to_goal = sys_exists(goal & prime(z))
-    stays = tuple(sys_exists(~a) for a in game.env_prog)
-    assumptions = tuple(enumerate(game.env_prog))
-    y = y_primed = bdd.false
+    false, true = bdd.false, bdd.true
+    sys_exists, prime, env_forall = game.sys_exists, game.prime, game.env_forall
+    checkpoint = game.checkpoint
+    to_goal = reach = sys_exists(goal & prime(z))  # step 0 (Y = FALSE): G_j & Z' alone
+    old = warm.reach if warm is not None else ()
+    # no assumption but TRUE (no ENV_LIVENESS): nu X is one cox, and no X' is needed
+    trivial = all(a == true for a in game.env_prog)
+    if not trivial:
+        stays = tuple(sys_exists(~a) for a in game.env_prog)
+        assumptions = tuple(enumerate(game.env_prog))
+    n_assumptions = len(game.env_prog)
+    y = false
     layers: list[BDD] = []
     xs_per_layer: list[tuple[BDD, ...]] = []
+    reaches: list[BDD | None] = []
     while True:
-        game.checkpoint()
+        checkpoint()
         r = len(layers)
-        reach = to_goal if y == bdd.false else to_goal | sys_exists(y_primed)
-        pairs = [nu_x(game, reach, a, _warm_start(warm, r, i), stays[i]) for i, a in assumptions]
-        xs = tuple(x for x, _ in pairs)
-        y_new = _disjoin(xs)
+        kept = _kept(r)
+        if kept and r < len(old) and old[r] == reach:
+            assert warm is not None
+            return _continue_as(warm, r, y, layers, xs_per_layer, reaches)
+        reaches.append(reach if kept else None)
+        if trivial:
+            y_new = env_forall(reach)
+            xs = (y_new,) * n_assumptions
+        else:
+            pairs = [_nu_x(game, reach, a, _warm_start(warm, r, i), stays[i]) if a != true
+                     else nu_x(game, reach, a) for i, a in assumptions]
+            xs = tuple(x for x, _ in pairs)
+            y_new = _disjoin(xs)
         if y_new == y:
-            return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs)
+            return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs, tuple(reaches))
         layers.append(y_new)
         xs_per_layer.append(xs)
+        if trivial:
+            # reach_{r+1} = reach_r | exists y'. rho_s & (Y_{r+1} & !Y_r)': exists and priming
+            # distribute over |, and the new states are a smaller BDD to prime than Y_{r+1}
+            reach = reach | sys_exists(prime(y_new & ~y))
+        else:
+            y_primed = _disjoin([xp for _, xp in pairs])
+            reach = to_goal | sys_exists(y_primed)
         y = y_new
-        y_primed = _disjoin([xp for _, xp in pairs])
+
+
+def _continue_as(warm: _Attractor, r: int, y: BDD, layers: list[BDD],
+                 xs_per_layer: list[tuple[BDD, ...]], reaches: list[BDD | None]) -> _Attractor:
+    """The rest of a mu Y whose step-r target equals that of `warm`'s step r.
+
+    Every later step is a function of its target alone (nu X has a unique value), and the
+    targets stay equal: with Z smaller than for `warm`, ``G_j & Z'`` only shrinks, and
+    ``reach_r`` already contains ``warm``'s (they are equal), so
+    ``reach_{k+1} = (G_j & Z')-part | exists y'. rho_s & Y_{k+1}'`` is the same BDD in both runs.
+    So the remaining iterates are `warm`'s from step r on (stopping where this run's would).
+    """
+    steps = len(warm.reach)
+    for k in range(r, steps):
+        y_k = warm.y_layers[k] if k < len(warm.y_layers) else warm.y
+        xs_k = warm.x_layers[k] if k < len(warm.x_layers) else warm.x_limit
+        reaches.append(warm.reach[k])  # kept at the same steps
+        if y_k == y:
+            return _Attractor(y, tuple(layers), tuple(xs_per_layer), xs_k, tuple(reaches))
+        layers.append(y_k)
+        xs_per_layer.append(xs_k)
+        y = y_k
+    # the last step of `warm` (its limit) became a new layer here: the next step is stationary
+    # with the same target (kept only if its step number is)
+    last = warm.reach[-1] if warm.reach[-1] is not None and _kept(steps) else None
+    return _Attractor(y, tuple(layers), tuple(xs_per_layer), warm.x_limit, (*reaches, last))
+
+
+def _kept(r: int) -> bool:
+    """Whether step r's target is kept for comparing with a later run: r = 0 or a power of 2."""
+    return r & (r - 1) == 0
 
 
 def _warm_start(warm: _Attractor | None, r: int, i: int) -> BDD | None:

@@ -284,13 +284,15 @@ class Reordering:
       on only when (a) the live nodes exceed ``growth`` times those of the sifted game (taken
       as at least ``floor``) at two readings in a row, still within ``near_peak`` of the
       largest count read since the last switch (not after the iterates collapsed), and (b)
-      the BDD work done since the last switch (CUDD's
-      count of computed-table look-ups, one per recursive step of every operation) is at
-      least ``payback`` times the estimated cost of one sift at the current size (live nodes
-      times variables: sifting moves every variable through every level). While it is on,
-      the estimated cost of the reorderings CUDD makes is charged against the work done since
-      compiling; once it exceeds ``budget`` times that work it is switched off again, and
-      (a) and (b) start over from the current size.
+      either they are still rising (at least ``rising`` times the previous reading) and the
+      BDD work done since the last switch (CUDD's count of computed-table look-ups, one per
+      recursive step of every operation) is at least ``payback`` times the estimated cost of
+      one sift at the current size (live nodes times variables: sifting moves every variable
+      through every level), or that work is at least ``payback_flat`` times the estimate
+      (a long solve at a steady size). While it is on, the estimated cost of the reorderings
+      CUDD makes is charged against the work done since compiling; once it exceeds ``budget``
+      times that work it is switched off again, and (a) and (b) start over from the current
+      size.
 
     Why both: the live-node count alone does not tell a game whose iterates are large but
     cheap (cinderella-stepmother n6c2_14: 25 k live nodes after four fixpoint steps, 0.08 s of
@@ -298,13 +300,22 @@ class Reordering:
     (n6c1_14: 34-47 k live nodes for 3 s of steps, twice as fast with reordering). The work
     since the last switch, measured against what a sift would cost, is the rent-or-buy test:
     a sift is bought once the game has spent about as much on operations as the sift costs.
-
+    Since the fixpoint grows its targets incrementally (:mod:`synthesis.fixpoint`) it does
+    fewer look-ups per live node, and the look-up ratio alone no longer separates the two
+    cinderella families (0.12-0.24 on n6c1_14/15 where an early sift wins, 0.07-0.26 on
+    n6c2_13 where it loses); the growth does: n6c1's live nodes grow 1.4-2.3x between the
+    readings that cross the limit, n6c2_13's stop growing (52 k, 52 k, 68 k, 69 k, 62 k), and
+    the work-delivery games hover near the limit (9.1 k, 10.5 k: 1.15x), where a sift at
+    9-10 k nodes costs more than the rest of their solve. basicEvasion grows slowly (47-74 k,
+    1.15x per reading) for 20 s with look-ups at 10-17 sift estimates: ``payback_flat``.
     The counts are read (``statistics(exact_node_count=False)``: counters plus a scan of the
     unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than
     counting referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the
     next reading after a quarter more checkpoints), so a solve of N steps pays for about
     4 ln N readings and a game that blows up in its first steps (cinderella-stepmother: 2 k
-    to 26 k live nodes in 7 steps) is caught in time. Every quantity the decisions use is a
+    to 26 k live nodes in 7 steps) is caught in time; while the live nodes are at most
+    ``far`` of the limit the next reading waits until the checkpoints have doubled (small
+    games: about log2 N readings of 30-70 us each). Every quantity the decisions use is a
     count (checkpoints, nodes, look-ups, reorderings), none a clock, so the same spec always
     reorders at the same points: the variable order, and with it the numbering of exported
     strategy nodes, is reproducible. (The ``autoref`` backend has no look-up counter: there
@@ -313,8 +324,9 @@ class Reordering:
 
     def __init__(self, manager: BDDManager, policy: bool | str = "adaptive", *,
                  growth: float = 4.0, floor: int = 2048, backoff: float = 0.25,
-                 payback: float = 0.25, budget: float = 0.2,
-                 near_peak: float = 0.75) -> None:
+                 payback: float = 0.15, budget: float = 0.2,
+                 near_peak: float = 0.75, rising: float = 1.25,
+                 payback_flat: float = 5.0, far: float = 0.25) -> None:
         self.manager = manager
         self.policy = reorder_policy(policy)
         self.growth = growth
@@ -323,6 +335,9 @@ class Reordering:
         self.payback = payback
         self.budget = budget
         self.near_peak = near_peak
+        self.rising = rising
+        self.payback_flat = payback_flat
+        self.far = far
         self.limit: int | None = None
         self.enabled_at: int | None = None
         self.readings = 0
@@ -338,6 +353,7 @@ class Reordering:
         self._peak = 0
         self._large = False
         self._above = False
+        self._last = 0  # live nodes at the previous reading
         manager.configure(reordering=self.policy != "never")
 
     def _read(self) -> tuple[int, float, int]:
@@ -368,6 +384,13 @@ class Reordering:
             self._reorderings = reorderings
             self.limit = int(self.growth * max(live, self.floor))
 
+    def _far_below(self, live: int) -> None:
+        """Far below the limit (at most ``far`` of it): the next reading after twice the
+        checkpoints so far instead of a quarter more (a small game's solve of N steps then
+        pays for about log2 N readings, not 4 ln N)."""
+        if not self.enabled and live <= self.far * self.limit:  # type: ignore[operator]
+            self._next = 2 * self._count
+
     def checkpoint(self) -> None:
         """Called between fixpoint steps: switches dynamic reordering on or off (``adaptive``)."""
         if self.limit is None:
@@ -385,9 +408,12 @@ class Reordering:
             if live <= self.limit:
                 self._peak = max(self._peak, live)
                 self._above = False
+                self._last = live
+                self._far_below(live)
                 return
         live, lookups, reorderings = self._read()
         self._large = live > self.floor
+        self._far_below(live)
         if self.enabled:
             if reorderings > self._reorderings:
                 self._charged += (reorderings - self._reorderings) * self._sift_cost(live)
@@ -397,14 +423,18 @@ class Reordering:
                 self.enabled = False
                 self.switches += 1
                 self._mark = lookups
-                self._peak = live
+                self._peak = self._last = live
                 self._above = False
                 self.limit = int(self.growth * max(live, self.floor))
             return
         self._peak = max(self._peak, live)
         above, self._above = self._above, live > self.limit
+        last, self._last = self._last, live
+        work = lookups - self._mark
+        sift = self._sift_cost(live)
         if (above and self._above and live >= self.near_peak * self._peak
-                and lookups - self._mark >= self.payback * self._sift_cost(live)):
+                and ((live >= self.rising * last and work >= self.payback * sift)
+                     or work >= self.payback_flat * sift)):
             self.manager.configure(reordering=True)
             self.enabled = True
             self.switches += 1

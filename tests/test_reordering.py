@@ -63,7 +63,7 @@ def test_policy_settings_after_compile() -> None:
 def test_adaptive_enables_when_outgrown() -> None:
     bdd = make_manager(reorder="adaptive")
     bdd.declare(*[f"v{i}" for i in range(40)])
-    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=0.0)
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=0.0, rising=0.0)
     policy.after_compile()
     assert bdd.configure()["reordering"] is False
     limit = policy.limit
@@ -84,11 +84,13 @@ def test_adaptive_enables_when_outgrown() -> None:
     assert bdd.configure()["reordering"] is True
 
 
-def _outgrown(payback: float, budget: float = 0.2) -> tuple[Reordering, object, list]:
+def _outgrown(payback: float, budget: float = 0.2, rising: float = 0.0,
+              payback_flat: float = 5.0) -> tuple[Reordering, object, list]:
     """A manager whose live nodes exceed the adaptive limit after one checkpoint."""
     bdd = make_manager(reorder="adaptive")
     bdd.declare(*[f"v{i}" for i in range(40)])
-    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=payback, budget=budget)
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=payback, budget=budget,
+                        rising=rising, payback_flat=payback_flat)
     policy.after_compile()
     keep = []
     u = bdd.false
@@ -101,7 +103,7 @@ def _outgrown(payback: float, budget: float = 0.2) -> tuple[Reordering, object, 
 
 def test_adaptive_waits_until_the_work_pays_for_a_sift() -> None:
     # the few look-ups spent building the function are far below a sift's cost estimate
-    policy, bdd, _keep = _outgrown(payback=1e6)
+    policy, bdd, _keep = _outgrown(payback=1e6, payback_flat=1e6)
     for _ in range(6):
         policy.checkpoint()
     assert not policy.enabled and policy.enabled_at is None
@@ -119,3 +121,31 @@ def test_adaptive_switches_off_when_reordering_exceeds_its_budget() -> None:
     assert not policy.enabled and policy.switches == 2
     assert bdd.configure()["reordering"] is False
     assert policy.limit is not None and policy.limit >= 2 * 10
+
+
+def test_adaptive_wants_the_live_nodes_still_rising() -> None:
+    # over the limit at two readings with the work paid for, but not growing between them (the
+    # iterates have stopped expanding: cinderella-stepmother n6c2_13 at 52-68 k live nodes, where
+    # a late sift costs more than the rest of the solve)
+    policy, bdd, keep = _outgrown(payback=0.0, rising=1.25, payback_flat=1e9)
+    policy.checkpoint()
+    policy.checkpoint()
+    assert not policy.enabled and bdd.configure()["reordering"] is False
+    # a quarter more live nodes than at the previous reading: still expanding, switch on
+    u = keep[-1]
+    for i in range(1, 39, 2):
+        for j in range(0, 38, 3):
+            u = u | (bdd.var(f"v{i}") & bdd.var(f"v{j}") & ~bdd.var(f"v{39 - j}"))
+            keep.append(u)
+    assert len(bdd) >= 1.25 * policy._last
+    policy.checkpoint()
+    assert policy.enabled and bdd.configure()["reordering"] is True
+
+
+def test_adaptive_switches_on_without_growth_once_the_work_is_large() -> None:
+    # not rising, but the work since the last switch exceeds payback_flat sifts (a long solve
+    # at a steady size, as basicEvasion's 47-74 k live nodes): rent-or-buy with a wide margin
+    policy, bdd, _keep = _outgrown(payback=1e9, rising=1e9, payback_flat=0.0)
+    policy.checkpoint()
+    policy.checkpoint()
+    assert policy.enabled and bdd.configure()["reordering"] is True

@@ -73,12 +73,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "it), always, compile (sift while compiling only) or never")
 
 
-def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True,
-               games: list[Any] | None = None) -> SolveReport:
+def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True) -> SolveReport:
     """Parses, encodes and solves one spec file (`reorder`: see :func:`game.compile_spec`).
-
-    `games`, when given, receives the compiled game (``run`` checks the assumptions' vacuity on
-    it instead of parsing and compiling the file a second time).
 
     Raises:
         synthesis.parser.SpecSyntaxError, synthesis.spec.SpecError, OSError: Bad input.
@@ -90,8 +86,6 @@ def solve_file(path: str, *, robotics: bool = False, reorder: bool | str = True,
     start = time.perf_counter()
     spec = parse_file(path)
     game = compile_spec(spec, reorder=reorder)
-    if games is not None:
-        games.append(game)
     solution = solve(game)
     verdict = realizable(solution, robotics=robotics)
     seconds = time.perf_counter() - start
@@ -166,11 +160,11 @@ def _emit(obj: dict[str, Any]) -> None:
     print(json.dumps(obj), flush=True)
 
 
-def _warn_vacuous(path: str, game: Any = None) -> None:
+def _warn_vacuous(path: str) -> None:
     """One line on stderr when no play satisfies the assumptions (``gr1-synth check``)."""
     from synthesis.vacuity import vacuity_warning  # not wellformed: its other checks are heavier
 
-    warning = vacuity_warning(path, game)
+    warning = vacuity_warning(path)
     if warning is not None:
         print(warning, file=sys.stderr, flush=True)
 
@@ -182,9 +176,8 @@ def run(args: argparse.Namespace) -> int:
     any_error = False
     any_unrealizable = False
     for path in args.specs:
-        games: list[Any] = []
         try:
-            report = solve_file(path, robotics=args.robotics, reorder=args.reorder, games=games)
+            report = solve_file(path, robotics=args.robotics, reorder=args.reorder)
         except errors as e:
             any_error = True
             message = format_error(path, e)
@@ -197,7 +190,7 @@ def run(args: argparse.Namespace) -> int:
             _emit(as_dict(report))
         else:
             print(_describe(report), flush=True)
-        _warn_vacuous(path, games[0] if games else None)
+        _warn_vacuous(path)
     if any_error:
         return EXIT_INPUT_ERROR
     return EXIT_UNREALIZABLE if any_unrealizable else EXIT_OK

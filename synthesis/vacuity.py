@@ -71,16 +71,12 @@ def env_satisfiable(game: Game) -> bool:
     return (init & fair) != game.bdd.false
 
 
-def vacuity_warning(path: str, game: Game | None = None) -> str | None:
+def vacuity_warning(path: str) -> str | None:
     """The one-line warning ``gr1-synth solve`` prints when the spec's assumptions are vacuous.
 
-    With `game` (the file's compiled game, as ``solve`` has it) the check runs on its
-    environment BDDs; otherwise only the environment's lines are parsed and compiled (the
-    check does not depend on the system's). Input errors return None: ``solve`` has reported
-    them already.
+    Only the environment's lines are compiled (the check does not depend on the system's).
+    Input errors return None: ``solve`` has reported them already.
     """
-    if game is not None:
-        return None if env_satisfiable(game) else _vacuous(path)
     from synthesis.game import compile_spec
     from synthesis.parser import SpecSyntaxError, parse_file
     from synthesis.spec import SpecError
@@ -92,9 +88,5 @@ def vacuity_warning(path: str, game: Game | None = None) -> str | None:
             return None
     except (SpecSyntaxError, SpecError, OSError, UnicodeDecodeError, RecursionError):
         return None
-    return _vacuous(path)
-
-
-def _vacuous(path: str) -> str:
     return (f"{path}: warning: vacuous: no infinite play satisfies ENV_INIT, ENV_TRANS and every "
             f"ENV_LIVENESS line (see `gr1-synth check {path}`)")

@@ -17,6 +17,7 @@ import importlib
 
 from synthesis.errors import (
     AssumptionViolation,
+    BackendUnavailable,
     InputError,
     SpecError,
     SpecSyntaxError,
@@ -65,6 +66,7 @@ listed)."""
 
 __all__ = [
     "AssumptionViolation",
+    "BackendUnavailable",
     "InputError",
     "SpecError",
     "SpecSyntaxError",

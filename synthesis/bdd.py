@@ -265,6 +265,8 @@ def make_manager(backend: str | None = None, *, reorder: bool | str = True,
 
     Raises:
         ImportError: The requested backend is not installed.
+        synthesis.errors.BackendUnavailable: No backend was requested and none imports (an
+            ImportError; the CLIs report it in one line).
         ValueError: Unknown backend name.
     """
     names = BACKENDS if backend is None else (backend,)
@@ -285,7 +287,10 @@ def make_manager(backend: str | None = None, *, reorder: bool | str = True,
                    if name == "cudd" else module.BDD())
         manager.configure(reordering=reorder_policy(reorder) != "never")
         return manager
-    raise ImportError("no BDD backend: install dd (with dd.cudd) or make dd.autoref importable")
+    from synthesis.errors import BackendUnavailable
+
+    raise BackendUnavailable("no BDD backend: install dd (with dd.cudd) or make dd.autoref "
+                             f"importable (Python {sys.executable})")
 
 
 REORDER_POLICIES: tuple[str, ...] = ("adaptive", "always", "compile", "never")

@@ -20,6 +20,8 @@ import importlib
 import os
 import sys
 
+from synthesis.errors import BackendUnavailable
+
 TYPE_CHECKING = False  # not typing.TYPE_CHECKING: argparse and typing serve annotations only
 if TYPE_CHECKING:
     import argparse
@@ -163,6 +165,9 @@ def _run(prog: str, args: argparse.Namespace) -> int:
         print(f"{_inputs_of(args)}: {_exhausted(exc)} while running `{prog} {args.command}`",
               file=sys.stderr)
         return 2
+    except BackendUnavailable as exc:  # a broken environment, not a bug: say so, exit 1
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

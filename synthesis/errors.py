@@ -20,6 +20,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AssumptionViolation",
+    "BackendUnavailable",
     "InputError",
     "SpecError",
     "SpecSyntaxError",
@@ -61,6 +62,10 @@ class SpecSyntaxError(SynthesisError):
 
     def __reduce__(self) -> tuple[type, tuple[str, int, int | None, str]]:
         return (SpecSyntaxError, (self.path, self.line, self.col, self.message))
+
+
+class BackendUnavailable(SynthesisError, ImportError):
+    """No BDD backend can be imported (``dd`` missing or broken in this environment)."""
 
 
 class Unrealizable(SynthesisError):

@@ -252,3 +252,24 @@ def test_solve_parses_and_compiles_each_spec_once(tmp_path: Path, capsys, monkey
     err = capsys.readouterr().err
     assert f"{paths[1]}: warning: vacuous" in err and f"{paths[0]}: warning" not in err
     assert counts == {"parse": 2, "manager": 2}
+
+
+def test_no_bdd_backend_is_one_clear_line(tmp_path: Path) -> None:
+    """Without dd the CLI says what is missing, exit 1, no traceback."""
+    spec = tmp_path / "s.structuredslugs"
+    spec.write_text(REALIZABLE)
+    code = (
+        "import sys\n"
+        "class NoDD:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'dd' or name.startswith('dd.'):\n"
+        "            raise ImportError('dd blocked for this test')\n"
+        "        return None\n"
+        "sys.meta_path.insert(0, NoDD())\n"
+        "from synthesis.cli import main\n"
+        f"sys.exit(main(['solve', {str(spec)!r}]))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, check=False)
+    assert done.returncode == 1, done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stderr.startswith("gr1-synth: no BDD backend: install dd"), done.stderr

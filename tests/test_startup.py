@@ -82,6 +82,7 @@ NOT_ON_SOLVE_PATH = (
     "pathlib", "shutil",  # os.path in the parser; argparse told the terminal width (cli.py)
     "linecache", "tokenize",  # traceback (deferred): logging needs it only to format exceptions
     "argparse", "gettext", "locale",  # plain `solve` command lines: cmd_solve.simple_args
+    "synthesis.parser.writer",  # only for writing specs (synthesis.parser's lazy names)
 )
 
 

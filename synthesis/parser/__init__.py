@@ -44,7 +44,10 @@ from synthesis.parser.reader import (
     parse_slugsin,
     parse_structured,
 )
-from synthesis.parser.writer import format_formula, format_structured, write_structured
+
+TYPE_CHECKING = False  # not typing.TYPE_CHECKING
+if TYPE_CHECKING:
+    from synthesis.parser.writer import format_formula, format_structured, write_structured
 
 __all__ = [
     "Format",
@@ -58,3 +61,20 @@ __all__ = [
     "parse_structured",
     "write_structured",
 ]
+
+_WRITER_NAMES = frozenset({"format_formula", "format_structured", "write_structured"})
+
+
+def __getattr__(name: str) -> object:
+    """The writer's functions, imported on first use (PEP 562): reading a spec needs none."""
+    if name in _WRITER_NAMES:
+        from synthesis.parser import writer
+
+        value = getattr(writer, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'synthesis.parser' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_WRITER_NAMES})

@@ -188,8 +188,28 @@ def _inputs_of(args: argparse.Namespace) -> str:
 PROG = "gr1-synth"
 
 
+def _skip_collection_at_exit() -> None:
+    """Lets the interpreter exit without its final garbage collections over every object.
+
+    Registers :func:`gc.freeze` to run at exit, after every other ``atexit`` handler
+    (handlers run last registered first): the collections Python makes while it shuts down
+    then skip the objects alive at that point (every module, class and function loaded),
+    which costs about 5 ms of a small spec's whole-process CPU time, more than the solving.
+    Nothing is left to collect that matters: the output is written and flushed, the BDD
+    managers are gone, and the memory goes back with the process. Only for the process's own
+    command line (``main()`` without `argv`): a program calling :func:`main` in-process
+    keeps its exit as it was.
+    """
+    import atexit
+    import gc
+
+    atexit.register(gc.freeze)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs ``gr1-synth`` and returns the process exit code."""
+    if argv is None:  # the console script or `python -m synthesis`: this process's own exit
+        _skip_collection_at_exit()
     args_list = list(sys.argv[1:] if argv is None else argv)
     if args_list[:1] == ["solve"]:  # the common case, parsed without argparse when plain
         from synthesis.cmd_solve import simple_args

@@ -318,3 +318,30 @@ def test_infix_operators_match_as_their_regular_expressions() -> None:
     for s in words:
         for i in range(len(s)):
             assert _match_operator(s, i) == by_regex(s, i), (s, i)
+
+
+def test_exit_skips_the_final_collections_only_for_the_process_command_line(
+        tmp_path: Path) -> None:
+    """`main()` on the process's own command line registers gc.freeze to run at exit (the
+    interpreter's last collections then skip what is loaded); `main(argv)` from a program
+    leaves that program's exit alone."""
+    spec = tmp_path / "tiny.structuredslugs"
+    spec.write_text(TINY)
+    code = (
+        "import atexit, gc, sys\n"
+        "registered = []\n"
+        "real_register = atexit.register\n"
+        "def register(func, *args, **kwargs):\n"
+        "    registered.append(func)\n"
+        "    return real_register(func, *args, **kwargs)\n"
+        "atexit.register = register\n"
+        "from synthesis.cli import main\n"
+        f"assert main(['solve', {str(spec)!r}]) == 0\n"
+        "assert gc.freeze not in registered, registered\n"
+        f"sys.argv = ['gr1-synth', 'solve', {str(spec)!r}]\n"
+        "assert main() == 0\n"
+        "assert registered[-1] is gc.freeze, registered\n"
+    )
+    done = _python(code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count(": realizable") == 2

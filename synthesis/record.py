@@ -134,7 +134,7 @@ class Record:
                 continue
             value = cls.__dict__.get(name, MISSING)
             f = value if isinstance(value, Field) else Field(default=value)
-            if isinstance(f.default, list | dict | set):
+            if isinstance(f.default, (list, dict, set)):
                 raise ValueError(f"mutable default {type(f.default)} for field {name} is not "
                                  "allowed: use default_factory")
             if isinstance(value, Field):
@@ -156,7 +156,8 @@ class Record:
                 value.__qualname__ = f"{cls.__qualname__}.{name}"
                 setattr(cls, name, value)
 
-        set_new("__init__", _make_init(cls, all_fields, frozen))
+        if "__init__" not in cls.__dict__:
+            cls.__init__ = _LazyInit(cls, all_fields, frozen)  # type: ignore[misc]
         shown = tuple(f.name for f in all_fields if f.repr)
 
         def __repr__(self: Any) -> str:
@@ -207,6 +208,32 @@ class Record:
             set_new("__delattr__", __delattr__)
 
 
+class _LazyInit:
+    """A record class's ``__init__`` until it is first looked up (to make an instance, or by
+    ``cls.__init__``, :func:`inspect.signature` ...): then :func:`_make_init` compiles it and
+    the function replaces this descriptor on the class, so the look-up returns it and every
+    later one finds it directly. Record classes a run never instantiates skip the compile,
+    the one costly step of a record class (0.03-0.2 ms each).
+    """
+
+    __slots__ = ("cls", "fields", "frozen", "post_init")
+
+    def __init__(self, cls: type, fields: tuple[Field, ...], frozen: bool) -> None:
+        self.cls = cls
+        self.fields = fields
+        self.frozen = frozen
+        self.post_init = hasattr(cls, "__post_init__")  # as at class creation
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        cls = self.cls
+        init = cls.__dict__.get("__init__")
+        if init is self:  # not compiled yet (another thread may have just done it)
+            init = _make_init(cls, self.fields, self.frozen, self.post_init)
+            init.__qualname__ = f"{cls.__qualname__}.__init__"
+            cls.__init__ = init  # type: ignore[misc]
+        return init if obj is None else init.__get__(obj, owner)
+
+
 def _key(names: list[str]) -> Callable[[Any], tuple[Any, ...]]:
     """The tuple of the named attributes (what a dataclass compares and hashes)."""
     if len(names) >= 2:
@@ -217,14 +244,32 @@ def _key(names: list[str]) -> Callable[[Any], tuple[Any, ...]]:
     return lambda obj: ()
 
 
-def _make_init(cls: type, fields: tuple[Field, ...], frozen: bool) -> Callable[..., None]:
-    """``__init__`` for the fields, compiled once (the only generated code of a record)."""
+def _is_data_descriptor(cls: type, name: str) -> bool:
+    """Whether `name` resolves on `cls` (its MRO) to a data descriptor (one with ``__set__``)."""
+    for klass in cls.__mro__:
+        if name in klass.__dict__:
+            return hasattr(type(klass.__dict__[name]), "__set__")
+    return False
+
+
+def _make_init(cls: type, fields: tuple[Field, ...], frozen: bool,
+               post_init: bool) -> Callable[..., None]:
+    """``__init__`` for the fields, compiled once (the only generated code of a record);
+    `post_init`: it ends calling ``self.__post_init__()``."""
     env: dict[str, Any] = {"__builtins__": __builtins__, "_setattr": object.__setattr__,
                            "_FACTORY": MISSING}
     params = ["self"]
     body = []
+    # frozen: one update of the instance dict (what object.__setattr__ does field by field when
+    # no class in the MRO has a data descriptor of that name and instances have a __dict__),
+    # about half the compile time of one _setattr call per field
+    by_dict = frozen and "__slots__" not in cls.__dict__ and not any(
+        _is_data_descriptor(cls, f.name) for f in fields)
     for f in fields:
-        target = f"_setattr(self, {f.name!r}, {{}})" if frozen else f"self.{f.name} = {{}}"
+        if by_dict:
+            target = f"{f.name!r}: {{}},"
+        else:
+            target = f"_setattr(self, {f.name!r}, {{}})" if frozen else f"self.{f.name} = {{}}"
         if f.default_factory is not MISSING:
             env[f"_factory_{f.name}"] = f.default_factory
             if f.init:
@@ -245,7 +290,9 @@ def _make_init(cls: type, fields: tuple[Field, ...], frozen: bool) -> Callable[.
         else:
             continue
         body.append("    " + target.format(value))
-    if hasattr(cls, "__post_init__"):
+    if by_dict and body:
+        body = ["    self.__dict__.update({", *body, "    })"]
+    if post_init:
         body.append("    self.__post_init__()")
     source = f"def __init__({', '.join(params)}):\n" + ("\n".join(body) or "    pass") + "\n"
     exec(source, env)

@@ -345,3 +345,37 @@ def test_exit_skips_the_final_collections_only_for_the_process_command_line(
     done = _python(code)
     assert done.returncode == 0, done.stderr
     assert done.stdout.count(": realizable") == 2
+
+
+def test_record_init_is_compiled_on_first_use_only() -> None:
+    """A record class's __init__ is compiled when first looked up; until then it is a
+    descriptor on the class, and the compiled function is what a dataclass would have."""
+    import dataclasses
+    import inspect
+
+    from synthesis.record import Record, _LazyInit, field
+
+    class Point(Record, frozen=True):
+        x: int
+        y: int = 0
+        tags: tuple[str, ...] = field(default_factory=tuple)
+
+    assert type(Point.__dict__["__init__"]) is _LazyInit
+    p = Point(1, tags=("a",))
+    assert type(Point.__dict__["__init__"]) is not _LazyInit
+    assert Point.__init__.__qualname__ == f"{Point.__qualname__}.__init__"
+    assert (p.x, p.y, p.tags) == (1, 0, ("a",)) and list(vars(p)) == ["x", "y", "tags"]
+
+    @dataclasses.dataclass(frozen=True)
+    class Twin:
+        x: int
+        y: int = 0
+        tags: tuple[str, ...] = dataclasses.field(default_factory=tuple)
+
+    assert list(inspect.signature(Point).parameters) == list(inspect.signature(Twin).parameters)
+
+    class Later(Record, frozen=True):
+        a: int
+
+    assert inspect.signature(Later).parameters["a"].annotation == "int"  # looked up: compiled
+    assert type(Later.__dict__["__init__"]) is not _LazyInit

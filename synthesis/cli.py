@@ -128,11 +128,11 @@ def build_parser(prog: str, description: str, package: str, commands: Mapping[st
     """
     import argparse
 
-    types = _argparse_types()
-    formatter = types["HelpFormatter"]
+    classes = _argparse_types()
+    formatter = classes["HelpFormatter"]
     parser = argparse.ArgumentParser(prog=prog, description=description,
                                      formatter_class=formatter)
-    parser.add_argument("--version", action=types["VersionAction"],
+    parser.add_argument("--version", action=classes["VersionAction"],
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     chosen = _selected(argv, commands)
@@ -191,10 +191,11 @@ PROG = "gr1-synth"
 def _skip_collection_at_exit() -> None:
     """Lets the interpreter exit without its final garbage collections over every object.
 
-    Registers :func:`gc.freeze` to run at exit, after every other ``atexit`` handler
-    (handlers run last registered first): the collections Python makes while it shuts down
-    then skip the objects alive at that point (every module, class and function loaded),
-    which costs about 5 ms of a small spec's whole-process CPU time, more than the solving.
+    Registers :func:`gc.freeze` to run at exit, after the ``atexit`` handlers registered later
+    (they run last registered first; logging's, loaded with dd, among them): the collections
+    Python makes while it shuts down then skip the objects alive at that point (every module,
+    class and function loaded), which cost about 5 ms of a small spec's whole-process CPU
+    time, more than the solving.
     Nothing is left to collect that matters: the output is written and flushed, the BDD
     managers are gone, and the memory goes back with the process. Only for the process's own
     command line (``main()`` without `argv`): a program calling :func:`main` in-process

@@ -14,7 +14,8 @@ keywords::
 
 and gets what ``@dataclass(frozen=True)`` would give it, with the same semantics: ``__init__``
 (fields in order, defaults, ``default_factory``, ``init=False`` fields, ``__post_init__``; the
-only method compiled, once per class), ``__repr__`` (``Var(name='x', primed=False)``),
+only method compiled, once per class, when first looked up: classes a run never instantiates
+skip it), ``__repr__`` (``Var(name='x', primed=False)``),
 ``__eq__`` (same class and equal field tuples, else ``NotImplemented``), ``__hash__`` (the hash
 of the field tuple when frozen; unhashable when mutable; identity with ``eq=False``), frozen
 ``__setattr__``/``__delattr__`` raising :class:`dataclasses.FrozenInstanceError`,

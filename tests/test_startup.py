@@ -219,6 +219,7 @@ def test_simple_args_is_what_argparse_makes_or_none() -> None:
     from synthesis.cli import _COMMANDS, build_parser
     from synthesis.cmd_solve import simple_args
 
+    parser = build_parser("gr1-synth", "d", "synthesis", _COMMANDS, ["solve"])  # reusable
     fast = 0
     for k in range(5):
         for words in itertools.product(_WORDS, repeat=k):
@@ -227,7 +228,6 @@ def test_simple_args_is_what_argparse_makes_or_none() -> None:
             if light is None:
                 continue
             fast += 1
-            parser = build_parser("gr1-synth", "d", "synthesis", _COMMANDS, argv)
             with contextlib.redirect_stderr(io.StringIO()), \
                     contextlib.redirect_stdout(io.StringIO()):
                 full = parser.parse_args(argv)  # a SystemExit here fails the test

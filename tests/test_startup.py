@@ -82,6 +82,7 @@ NOT_ON_SOLVE_PATH = (
     "pathlib", "shutil",  # os.path in the parser; argparse told the terminal width (cli.py)
     "linecache", "tokenize",  # traceback (deferred): logging needs it only to format exceptions
     "argparse", "gettext", "locale",  # plain `solve` command lines: cmd_solve.simple_args
+    "synthesis.parser.writer",  # only for writing specs (synthesis.parser's lazy names)
 )
 
 
@@ -218,6 +219,7 @@ def test_simple_args_is_what_argparse_makes_or_none() -> None:
     from synthesis.cli import _COMMANDS, build_parser
     from synthesis.cmd_solve import simple_args
 
+    parser = build_parser("gr1-synth", "d", "synthesis", _COMMANDS, ["solve"])  # reusable
     fast = 0
     for k in range(5):
         for words in itertools.product(_WORDS, repeat=k):
@@ -226,7 +228,6 @@ def test_simple_args_is_what_argparse_makes_or_none() -> None:
             if light is None:
                 continue
             fast += 1
-            parser = build_parser("gr1-synth", "d", "synthesis", _COMMANDS, argv)
             with contextlib.redirect_stderr(io.StringIO()), \
                     contextlib.redirect_stdout(io.StringIO()):
                 full = parser.parse_args(argv)  # a SystemExit here fails the test
@@ -317,3 +318,64 @@ def test_infix_operators_match_as_their_regular_expressions() -> None:
     for s in words:
         for i in range(len(s)):
             assert _match_operator(s, i) == by_regex(s, i), (s, i)
+
+
+def test_exit_skips_the_final_collections_only_for_the_process_command_line(
+        tmp_path: Path) -> None:
+    """`main()` on the process's own command line registers gc.freeze to run at exit (the
+    interpreter's last collections then skip what is loaded); `main(argv)` from a program
+    leaves that program's exit alone."""
+    spec = tmp_path / "tiny.structuredslugs"
+    spec.write_text(TINY)
+    code = (
+        "import atexit, gc, sys\n"
+        "registered = []\n"
+        "real_register = atexit.register\n"
+        "def register(func, *args, **kwargs):\n"
+        "    registered.append(func)\n"
+        "    return real_register(func, *args, **kwargs)\n"
+        "atexit.register = register\n"
+        "from synthesis.cli import main\n"
+        f"assert main(['solve', {str(spec)!r}]) == 0\n"
+        "assert gc.freeze not in registered, registered\n"
+        f"sys.argv = ['gr1-synth', 'solve', {str(spec)!r}]\n"
+        "assert main() == 0\n"
+        "assert registered[-1] is gc.freeze, registered\n"
+    )
+    done = _python(code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count(": realizable") == 2
+
+
+def test_record_init_is_compiled_on_first_use_only() -> None:
+    """A record class's __init__ is compiled when first looked up; until then it is a
+    descriptor on the class, and the compiled function is what a dataclass would have."""
+    import dataclasses
+    import inspect
+
+    from synthesis.record import Record, _LazyInit, field
+
+    class Point(Record, frozen=True):
+        x: int
+        y: int = 0
+        tags: tuple[str, ...] = field(default_factory=tuple)
+
+    assert type(Point.__dict__["__init__"]) is _LazyInit
+    p = Point(1, tags=("a",))
+    assert type(Point.__dict__["__init__"]) is not _LazyInit
+    assert Point.__init__.__qualname__ == f"{Point.__qualname__}.__init__"
+    assert (p.x, p.y, p.tags) == (1, 0, ("a",)) and list(vars(p)) == ["x", "y", "tags"]
+
+    @dataclasses.dataclass(frozen=True)
+    class Twin:
+        x: int
+        y: int = 0
+        tags: tuple[str, ...] = dataclasses.field(default_factory=tuple)
+
+    assert list(inspect.signature(Point).parameters) == list(inspect.signature(Twin).parameters)
+
+    class Later(Record, frozen=True):
+        a: int
+
+    assert inspect.signature(Later).parameters["a"].annotation == "int"  # looked up: compiled
+    assert type(Later.__dict__["__init__"]) is not _LazyInit

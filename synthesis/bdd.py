@@ -354,6 +354,7 @@ class Reordering:
         self._large = False
         self._above = False
         self._last = 0  # live nodes at the previous reading
+        self._counted = False  # whether the look-up count's starting point has been read
         manager.configure(reordering=self.policy != "never")
 
     def _read(self) -> tuple[int, float, int]:
@@ -365,6 +366,14 @@ class Reordering:
             warnings.simplefilter("ignore")  # dd's note on the unit of 'mem'
             st = stats(exact_node_count=False)
         return int(st["n_nodes"]), float(st["cache_lookups"]), int(st["n_reorderings"])
+
+    def _baseline(self) -> int:
+        """Reads the counts the work test starts from; returns the live nodes."""
+        live, lookups, reorderings = self._read()
+        self._work0 = self._mark = lookups
+        self._reorderings = reorderings
+        self._counted = True
+        return live
 
     def _sift_cost(self, live: int) -> float:
         return float(live) * self._vars
@@ -378,10 +387,12 @@ class Reordering:
             return
         self.manager.configure(reordering=False)
         if self.policy == "adaptive":
-            live, lookups, reorderings = self._read()
             self._vars = max(1, len(getattr(self.manager, "vars", ())))
-            self._work0 = self._mark = lookups
-            self._reorderings = reorderings
+            live = len(self.manager)  # type: ignore[arg-type]
+            if live > self.floor:
+                live = self._baseline()
+            # else the look-up count is first read when the manager outgrows `floor` (small
+            # games, most of which never do, skip dd's 100-150 us statistics() call)
             self.limit = int(self.growth * max(live, self.floor))
 
     def _far_below(self, live: int) -> None:
@@ -412,6 +423,10 @@ class Reordering:
                 self._far_below(live)
                 return
         live, lookups, reorderings = self._read()
+        if not self._counted:  # first reading of a manager that started small
+            self._work0 = self._mark = lookups
+            self._reorderings = reorderings
+            self._counted = True
         self._large = live > self.floor
         self._far_below(live)
         if self.enabled:

@@ -309,17 +309,19 @@ class Reordering:
     9-10 k nodes costs more than the rest of their solve. basicEvasion grows slowly (47-74 k,
     1.15x per reading) for 20 s with look-ups at 10-17 sift estimates: ``payback_flat``.
     The counts are read (``statistics(exact_node_count=False)``: counters plus a scan of the
-    unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than
-    counting referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the
-    next reading after a quarter more checkpoints), so a solve of N steps pays for about
-    4 ln N readings and a game that blows up in its first steps (cinderella-stepmother: 2 k
-    to 26 k live nodes in 7 steps) is caught in time; while the live nodes are at most
-    ``far`` of the limit the next reading waits until the checkpoints have doubled (small
-    games: about log2 N readings of 30-70 us each). Every quantity the decisions use is a
-    count (checkpoints, nodes, look-ups, reorderings), none a clock, so the same spec always
-    reorders at the same points: the variable order, and with it the numbering of exported
-    strategy nodes, is reproducible. (The ``autoref`` backend has no look-up counter: there
-    the work test always passes.)
+    unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than counting
+    referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the next reading
+    after a quarter more checkpoints), so a solve of N steps pays for about 4 ln N readings and
+    a game that blows up in its first steps (cinderella-stepmother: 2 k to 26 k live nodes in 7
+    steps) is caught in time; while the live nodes are at most ``far`` of the limit the next
+    reading waits until the checkpoints have doubled (small games: about log2 N readings of
+    30-70 us each). A game compiled to at most ``floor`` live nodes has its look-up count first
+    read when it outgrows ``floor`` (most small games never do, and skip ``statistics()``); its
+    work is counted from that reading. Every quantity the decisions use is a count (checkpoints,
+    nodes, look-ups, reorderings), none a clock, so the same spec always reorders at the same
+    points: the variable order, and with it the numbering of exported strategy nodes, is
+    reproducible. (The ``autoref`` backend has no look-up counter: there the work test always
+    passes.)
     """
 
     def __init__(self, manager: BDDManager, policy: bool | str = "adaptive", *,

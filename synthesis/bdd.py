@@ -308,6 +308,7 @@ class Reordering:
     the work-delivery games hover near the limit (9.1 k, 10.5 k: 1.15x), where a sift at
     9-10 k nodes costs more than the rest of their solve. basicEvasion grows slowly (47-74 k,
     1.15x per reading) for 20 s with look-ups at 10-17 sift estimates: ``payback_flat``.
+
     The counts are read (``statistics(exact_node_count=False)``: counters plus a scan of the
     unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than counting
     referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the next reading

@@ -364,18 +364,21 @@ class Reordering:
     the work-delivery games hover near the limit (9.1 k, 10.5 k: 1.15x), where a sift at
     9-10 k nodes costs more than the rest of their solve. basicEvasion grows slowly (47-74 k,
     1.15x per reading) for 20 s with look-ups at 10-17 sift estimates: ``payback_flat``.
+
     The counts are read (``statistics(exact_node_count=False)``: counters plus a scan of the
-    unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than
-    counting referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the
-    next reading after a quarter more checkpoints), so a solve of N steps pays for about
-    4 ln N readings and a game that blows up in its first steps (cinderella-stepmother: 2 k
-    to 26 k live nodes in 7 steps) is caught in time; while the live nodes are at most
-    ``far`` of the limit the next reading waits until the checkpoints have doubled (small
-    games: about log2 N readings of 30-70 us each). Every quantity the decisions use is a
-    count (checkpoints, nodes, look-ups, reorderings), none a clock, so the same spec always
-    reorders at the same points: the variable order, and with it the numbering of exported
-    strategy nodes, is reproducible. (The ``autoref`` backend has no look-up counter: there
-    the work test always passes.)
+    unique table's and the cache's slots, 0.3-0.6 ms on the larger games, cheaper than counting
+    referenced nodes) at checkpoints 1..4 and then with a geometric back-off (the next reading
+    after a quarter more checkpoints), so a solve of N steps pays for about 4 ln N readings and
+    a game that blows up in its first steps (cinderella-stepmother: 2 k to 26 k live nodes in 7
+    steps) is caught in time; while the live nodes are at most ``far`` of the limit the next
+    reading waits until the checkpoints have doubled (small games: about log2 N readings of
+    30-70 us each). A game compiled to at most ``floor`` live nodes has its look-up count first
+    read when it outgrows ``floor`` (most small games never do, and skip ``statistics()``); its
+    work is counted from that reading. Every quantity the decisions use is a count (checkpoints,
+    nodes, look-ups, reorderings), none a clock, so the same spec always reorders at the same
+    points: the variable order, and with it the numbering of exported strategy nodes, is
+    reproducible. (The ``autoref`` backend has no look-up counter: there the work test always
+    passes.)
     """
 
     def __init__(self, manager: BDDManager, policy: bool | str = "adaptive", *,
@@ -411,6 +414,7 @@ class Reordering:
         self._above = False
         self._growth: float | None = None  # CUDD's own max_growth, restored after compiling
         self._last = 0  # live nodes at the previous reading
+        self._counted = False  # whether the look-up count's starting point has been read
         manager.configure(reordering=self.policy != "never")
         if self.policy != "never" and backend_of(manager) == "cudd":
             self._growth = float(manager.configure()["max_growth"])
@@ -426,6 +430,14 @@ class Reordering:
             st = stats(exact_node_count=False)
         return int(st["n_nodes"]), float(st["cache_lookups"]), int(st["n_reorderings"])
 
+    def _baseline(self) -> int:
+        """Reads the counts the work test starts from; returns the live nodes."""
+        live, lookups, reorderings = self._read()
+        self._work0 = self._mark = lookups
+        self._reorderings = reorderings
+        self._counted = True
+        return live
+
     def _sift_cost(self, live: int) -> float:
         return float(live) * self._vars
 
@@ -440,10 +452,12 @@ class Reordering:
             return
         self.manager.configure(reordering=False)
         if self.policy == "adaptive":
-            live, lookups, reorderings = self._read()
             self._vars = max(1, len(getattr(self.manager, "vars", ())))
-            self._work0 = self._mark = lookups
-            self._reorderings = reorderings
+            live = len(self.manager)  # type: ignore[arg-type]
+            if live > self.floor:
+                live = self._baseline()
+            # else the look-up count is first read when the manager outgrows `floor` (small
+            # games, most of which never do, skip dd's 100-150 us statistics() call)
             self.limit = int(self.growth * max(live, self.floor))
 
     def _far_below(self, live: int) -> None:
@@ -474,6 +488,10 @@ class Reordering:
                 self._far_below(live)
                 return
         live, lookups, reorderings = self._read()
+        if not self._counted:  # first reading of a manager that started small
+            self._work0 = self._mark = lookups
+            self._reorderings = reorderings
+            self._counted = True
         self._large = live > self.floor
         self._far_below(live)
         if self.enabled:

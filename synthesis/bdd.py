@@ -325,14 +325,6 @@ cheaper still on the small games but 10 x slower on cinderella_n6c2_13 (orders t
 poor for the fixpoint), and 1.1 for the fixpoint too lost on the cinderella n6 games."""
 
 
-SMALL_COMPILED = 4096
-"""Live nodes up to which ``adaptive`` skips the sift of the compiled game (about CUDD's own
-first dynamic-reordering trigger, 4004 nodes: such a game was not sifted while compiling
-either). The sift costs about live nodes x variables; on the small Slugs examples it was most
-of the compile (fastslow_orig 8.4 of 11.2 ms, water_reservoir 1 of 2.7 ms) and saved less in
-the fixpoint (0.3 ms, 0 ms)."""
-
-
 class Reordering:
     """When a manager reorders its variables (CUDD's group sifting).
 
@@ -344,19 +336,19 @@ class Reordering:
       that sift is done, with CUDD's own ``max_growth`` after.
     * ``compile``: as ``always`` while compiling and the one sift, then off.
     * ``never``: no reordering at all (the declaration order: inputs, then outputs).
-    * ``adaptive`` (default): as ``compile`` (but a compiled game of at most :data:`SMALL_COMPILED`
-      live nodes is not sifted), then CUDD's dynamic reordering is switched back on only when (a)
-      the live nodes exceed ``growth`` times those of the sifted game (taken as at least ``floor``)
-      at two readings in a row, still within ``near_peak`` of the largest count read since the last
-      switch (not after the iterates collapsed), and (b) either they are still rising (at least
-      ``rising`` times the previous reading) and the BDD work done since the last switch (CUDD's
-      count of computed-table look-ups, one per recursive step of every operation) is at least
-      ``payback`` times the estimated cost of one sift at the current size (live nodes times
-      variables: sifting moves every variable through every level), or that work is at least
-      ``payback_flat`` times the estimate (a long solve at a steady size). While it is on, the
-      estimated cost of the reorderings CUDD makes is charged against the work done since compiling;
-      once it exceeds ``budget`` times that work it is switched off again, and (a) and (b) start
-      over from the current size.
+    * ``adaptive`` (default): as ``compile``, then CUDD's dynamic reordering is switched back
+      on only when (a) the live nodes exceed ``growth`` times those of the sifted game (taken
+      as at least ``floor``) at two readings in a row, still within ``near_peak`` of the
+      largest count read since the last switch (not after the iterates collapsed), and (b)
+      either they are still rising (at least ``rising`` times the previous reading) and the
+      BDD work done since the last switch (CUDD's count of computed-table look-ups, one per
+      recursive step of every operation) is at least ``payback`` times the estimated cost of
+      one sift at the current size (live nodes times variables: sifting moves every variable
+      through every level), or that work is at least ``payback_flat`` times the estimate
+      (a long solve at a steady size). While it is on, the estimated cost of the reorderings
+      CUDD makes is charged against the work done since compiling; once it exceeds ``budget``
+      times that work it is switched off again, and (a) and (b) start over from the current
+      size.
 
     Why both: the live-node count alone does not tell a game whose iterates are large but
     cheap (cinderella-stepmother n6c2_14: 25 k live nodes after four fixpoint steps, 0.08 s of
@@ -393,10 +385,8 @@ class Reordering:
                  growth: float = 4.0, floor: int = 2048, backoff: float = 0.25,
                  payback: float = 0.15, budget: float = 0.2,
                  near_peak: float = 0.75, rising: float = 1.25,
-                 payback_flat: float = 5.0, far: float = 0.25,
-                 small_compiled: int | None = SMALL_COMPILED) -> None:
+                 payback_flat: float = 5.0, far: float = 0.25) -> None:
         self.manager = manager
-        self.small_compiled = small_compiled
         self.policy = reorder_policy(policy)
         self.growth = growth
         self.floor = floor
@@ -455,13 +445,7 @@ class Reordering:
         """Sifts the compiled game once and applies the policy's fixpoint-time setting."""
         if self.policy == "never":
             return
-        adaptive = self.policy == "adaptive"
-        live = len(self.manager) if adaptive else 0  # type: ignore[arg-type]
-        # adaptive: a compiled game of at most small_compiled live nodes (None: no exception) is
-        # not sifted; its fixpoint is cheap, and the rules below switch reordering on if it grows
-        if not adaptive or self.small_compiled is None or live > self.small_compiled:
-            self.manager.reorder()  # type: ignore[attr-defined]
-            live = len(self.manager) if adaptive else 0  # type: ignore[arg-type]
+        self.manager.reorder()  # type: ignore[attr-defined]
         if self._growth is not None:
             self.manager.configure(max_growth=self._growth)
         if self.policy == "always":
@@ -469,6 +453,7 @@ class Reordering:
         self.manager.configure(reordering=False)
         if self.policy == "adaptive":
             self._vars = max(1, len(getattr(self.manager, "vars", ())))
+            live = len(self.manager)  # type: ignore[arg-type]
             if live > self.floor:
                 live = self._baseline()
             # else the look-up count is first read when the manager outgrows `floor` (small

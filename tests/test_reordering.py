@@ -63,8 +63,7 @@ def test_policy_settings_after_compile() -> None:
 def test_adaptive_enables_when_outgrown() -> None:
     bdd = make_manager(reorder="adaptive")
     bdd.declare(*[f"v{i}" for i in range(40)])
-    policy = Reordering(bdd, "adaptive", small_compiled=None, growth=2.0, floor=10, payback=0.0,
-                        rising=0.0)
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=0.0, rising=0.0)
     policy.after_compile()
     assert bdd.configure()["reordering"] is False
     limit = policy.limit
@@ -90,8 +89,8 @@ def _outgrown(payback: float, budget: float = 0.2, rising: float = 0.0,
     """A manager whose live nodes exceed the adaptive limit after one checkpoint."""
     bdd = make_manager(reorder="adaptive")
     bdd.declare(*[f"v{i}" for i in range(40)])
-    policy = Reordering(bdd, "adaptive", small_compiled=None, growth=2.0, floor=10, payback=payback,
-                        budget=budget, rising=rising, payback_flat=payback_flat)
+    policy = Reordering(bdd, "adaptive", growth=2.0, floor=10, payback=payback, budget=budget,
+                        rising=rising, payback_flat=payback_flat)
     policy.after_compile()
     keep = []
     u = bdd.false
@@ -150,19 +149,3 @@ def test_adaptive_switches_on_without_growth_once_the_work_is_large() -> None:
     policy.checkpoint()
     policy.checkpoint()
     assert policy.enabled and bdd.configure()["reordering"] is True
-
-
-def test_adaptive_does_not_sift_a_small_compiled_game() -> None:
-    """A compiled game of at most SMALL_COMPILED live nodes: adaptive leaves its order (no
-    reordering at all on a game this small), compile sifts it once; same verdict."""
-    from synthesis.bdd import SMALL_COMPILED
-    from synthesis.fixpoint import realizable, solve
-
-    spec = parse_structured("[INPUT]\nx:0...30\n\n[OUTPUT]\ny:0...30\n\n[SYS_TRANS]\ny' = x'\n"
-                            "\n[SYS_LIVENESS]\ny = 3\n\n[ENV_LIVENESS]\nx = 3\n",
-                            "t.structuredslugs")
-    games = {p: compile_spec(spec, reorder=p) for p in ("adaptive", "compile")}
-    assert len(games["adaptive"].bdd) <= SMALL_COMPILED
-    assert games["adaptive"].bdd.statistics()["n_reorderings"] == 0
-    assert games["compile"].bdd.statistics()["n_reorderings"] >= 1
-    assert realizable(solve(games["adaptive"])) is realizable(solve(games["compile"])) is True

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from shared_data import EXAMPLES, slugs_rows
+from shared_data import EXAMPLES, require, slugs_rows
 from test_bruteforce import specs
 
 from synthesis import fixpoint
@@ -97,7 +97,7 @@ def _example_paths() -> list[Path]:
 
 @pytest.mark.parametrize("path", _example_paths(), ids=lambda p: p.stem)
 def test_slugs_examples_give_the_plain_iterates(path: Path) -> None:
-    _agree(compile_spec(parse_file(path)))
+    _agree(compile_spec(parse_file(require(path))))  # skips without Slugs' examples
 
 
 # A work-delivery-like game in miniature: a backlog the environment lowers by 0..2 per step, the
